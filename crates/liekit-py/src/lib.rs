@@ -434,13 +434,8 @@ fn so3_as_euler<'py>(
         let o = out_slice(&out);
         let mut mask = vec![false; n];
         let data = inp.data();
-        run(py, n, || {
-            for ((qc, oc), m) in data.chunks_exact(4).zip(o.chunks_exact_mut(3)).zip(mask.iter_mut()) {
-                let (a, locked) = euler::from_quat(&s, qc.try_into().unwrap());
-                oc.copy_from_slice(&a);
-                *m = locked;
-            }
-        });
+        let m = &mut mask;
+        run(py, n, || batch::map_flagged::<T, 4, 3>(data, o, m, |q| euler::from_quat(&s, q)));
         let mask = PyArray1::from_vec(py, mask).reshape(inp.batch.to_vec())?;
         Ok((out.into_any(), mask.into_any()))
     })

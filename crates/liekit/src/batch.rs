@@ -151,30 +151,37 @@ fn use_threads(n: usize) -> bool {
     cfg!(feature = "parallel") && n >= PAR_MIN && num_threads() > 1
 }
 
+/// The elements per parallel task for a batch of `n`, or `None` when the batch
+/// runs on the calling thread.
+#[inline(always)]
+fn task_len(n: usize) -> Option<usize> {
+    if !use_threads(n) {
+        return None;
+    }
+    let threads = num_threads();
+    #[cfg(feature = "parallel")]
+    if threads < rayon::current_num_threads() {
+        // fewer threads than the pool has: split into `threads` pieces
+        return Some(n.div_ceil(threads));
+    }
+    let _ = threads;
+    Some(TASK)
+}
+
 /// Runs `job(start, out_chunk)` over `out` split into element ranges: in
-/// parallel tasks of [`TASK`] elements for large batches, else in one call.
+/// parallel tasks for large batches (see [`task_len`]), else in one call.
 #[inline(always)]
 fn for_ranges<T: Real, const O: usize>(out: &mut [T], job: impl Fn(usize, &mut [T]) + Sync) {
     let n = out.len() / O;
     #[cfg(feature = "parallel")]
-    if use_threads(n) {
+    if let Some(per) = task_len(n) {
         use rayon::prelude::*;
-        let threads = num_threads();
-        let pool_threads = rayon::current_num_threads();
-        if threads >= pool_threads {
-            out.par_chunks_mut(O * TASK)
-                .enumerate()
-                .for_each(|(k, o)| job(k * TASK, o));
-        } else {
-            // fewer threads than the pool has: split into `threads` pieces
-            let per = n.div_ceil(threads);
-            out.par_chunks_mut(O * per)
-                .enumerate()
-                .for_each(|(k, o)| job(k * per, o));
-        }
+        out.par_chunks_mut(O * per)
+            .enumerate()
+            .for_each(|(k, o)| job(k * per, o));
         return;
     }
-    let _ = use_threads(n);
+    let _ = task_len;
     job(0, out);
 }
 
@@ -288,6 +295,37 @@ pub fn map<T: Real, const A: usize, const O: usize>(
     });
 }
 
+/// Like [`map`], with a flag per element: `f` returns the element's output and
+/// its flag, written to `flags[i]` (`flags` holds one entry per element).
+pub fn map_flagged<T: Real, const A: usize, const O: usize>(
+    inp: &[T],
+    out: &mut [T],
+    flags: &mut [bool],
+    f: impl Fn(&[T; A]) -> ([T; O], bool) + Sync,
+) {
+    let n = inp.len() / A;
+    assert_eq!(n, out.len() / O);
+    assert_eq!(n, flags.len());
+    let job = |start: usize, o: &mut [T], fl: &mut [bool]| {
+        let i = &inp[start * A..start * A + fl.len() * A];
+        for ((x, oc), flag) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)).zip(fl) {
+            let (v, b) = f(x.try_into().unwrap());
+            oc.copy_from_slice(&v);
+            *flag = b;
+        }
+    };
+    #[cfg(feature = "parallel")]
+    if let Some(per) = task_len(n) {
+        use rayon::prelude::*;
+        out.par_chunks_mut(O * per)
+            .zip(flags.par_chunks_mut(per))
+            .enumerate()
+            .for_each(|(k, (o, fl))| job(k * per, o, fl));
+        return;
+    }
+    job(0, out, flags);
+}
+
 /// Like [`map`], but `f` may reject an element; the first rejection (lowest
 /// index, also when run in parallel) is returned with its flat index. The
 /// output is then partially written.
@@ -382,6 +420,13 @@ mod tests {
             let mut out = vec![0.0; n];
             map::<f64, 1, 1>(&a, &mut out, |x| [2.0 * x[0]]);
             assert!(out.iter().enumerate().all(|(i, v)| *v == 2.0 * i as f64));
+            let mut out = vec![0.0; n];
+            let mut flags = vec![false; n];
+            map_flagged::<f64, 1, 1>(&a, &mut out, &mut flags, |x| {
+                ([x[0] + 1.0], x[0] as usize % 3 == 1)
+            });
+            assert!(out.iter().enumerate().all(|(i, v)| *v == i as f64 + 1.0));
+            assert!(flags.iter().enumerate().all(|(i, f)| *f == (i % 3 == 1)));
             // general broadcasting: (n/17 .. ) shapes (3, 1) x (1, m)
             let m = PAR_MIN / 2 + 3;
             let x = [1.0, 2.0, 3.0];

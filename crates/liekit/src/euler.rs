@@ -42,6 +42,37 @@ pub struct EulerSeq {
     pub axes: [usize; 3],
     /// `true` for lowercase (fixed axes), `false` for uppercase (moving axes).
     pub extrinsic: bool,
+    /// Which two triple products of half-angle sines and cosines make up each
+    /// quaternion component of [`to_quat`], derived once from the sequence.
+    terms: Terms,
+}
+
+/// For each quaternion component `x, y, z, w`: the two triple products whose
+/// signed sum it is. A product is named by three bits, bit `f` set when factor
+/// `f` (in product order) contributes its sine (vector part) rather than its
+/// cosine; the flag is `true` when the product enters with a minus sign.
+type Terms = [[(u8, bool); 2]; 4];
+
+/// The [`Terms`] of a sequence: the products of the basis unit quaternions
+/// (`±1` entries, exact in any float type) for each of the eight choices.
+fn product_terms(axes: &[usize; 3], extrinsic: bool) -> Terms {
+    let order = if extrinsic { [2, 1, 0] } else { [0, 1, 2] };
+    let unit = |f: usize, vector: bool| {
+        let mut e = [0.0f64; 4];
+        e[if vector { axes[order[f]] } else { 3 }] = 1.0;
+        e
+    };
+    let mut terms = [[(0u8, false); 2]; 4];
+    let mut count = [0usize; 4];
+    for choice in 0..8u8 {
+        let v = [choice & 1 != 0, choice & 2 != 0, choice & 4 != 0];
+        let e = quat::mul(&quat::mul(&unit(0, v[0]), &unit(1, v[1])), &unit(2, v[2]));
+        let k = (0..4).find(|&k| e[k] != 0.0).unwrap_or(3);
+        // each component receives exactly two products (checked in the tests)
+        terms[k][count[k].min(1)] = (choice, e[k] < 0.0);
+        count[k] += 1;
+    }
+    terms
 }
 
 /// Why a string is not an Euler sequence.
@@ -104,6 +135,7 @@ impl EulerSeq {
         Ok(EulerSeq {
             axes,
             extrinsic: lower,
+            terms: product_terms(&axes, lower),
         })
     }
 
@@ -140,7 +172,15 @@ pub fn to_quat<T: Real>(seq: &EulerSeq, angles: &[T; 3]) -> Quat<T> {
             T::from_f64(q[3]),
         ];
     }
-    to_quat_compensated(seq, angles)
+    let a = [angles[0].to_f64(), angles[1].to_f64(), angles[2].to_f64()];
+    let q = to_quat_f64(seq, &a);
+    // T is f64 here: the conversions are exact
+    [
+        T::from_f64(q[0]),
+        T::from_f64(q[1]),
+        T::from_f64(q[2]),
+        T::from_f64(q[3]),
+    ]
 }
 
 /// The product of the three elemental quaternions, in the factor order of the
@@ -185,50 +225,69 @@ fn two_prod<T: Real>(a: T, b: T) -> (T, T) {
     (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
-/// [`to_quat`] with every component `±t₁ ± t₂` (two triple products) summed in
-/// double-word arithmetic and rounded once.
+/// [`to_quat`] in `f64`: the double-word sums with fused multiply-adds where
+/// the CPU has them (detected at run time on x86-64; always on aarch64),
+/// Dekker's products otherwise; the results are identical.
+#[inline]
+fn to_quat_f64(seq: &EulerSeq, angles: &[f64; 3]) -> Quat<f64> {
+    #[cfg(target_arch = "aarch64")]
+    {
+        to_quat_compensated::<true>(seq, angles)
+    }
+    #[cfg(not(target_arch = "aarch64"))]
+    {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports FMA (checked just above).
+                return unsafe { to_quat_fma(seq, angles) };
+            }
+        }
+        to_quat_compensated::<false>(seq, angles)
+    }
+}
+
+/// [`to_quat_compensated`] compiled with FMA enabled.
+///
+/// # Safety
+/// The CPU must support the `fma` feature.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn to_quat_fma(seq: &EulerSeq, angles: &[f64; 3]) -> Quat<f64> {
+    to_quat_compensated::<true>(seq, angles)
+}
+
+/// [`to_quat`] with every component `±t₁ ± t₂` (two triple products, chosen by
+/// the sequence's [`Terms`]) summed in double-word arithmetic and rounded once.
 #[inline(always)]
-fn to_quat_compensated<T: Real>(seq: &EulerSeq, angles: &[T; 3]) -> Quat<T> {
+fn to_quat_compensated<const F: bool>(seq: &EulerSeq, angles: &[f64; 3]) -> Quat<f64> {
     // factors in product order: extrinsic q2 ⊗ q1 ⊗ q0, intrinsic q0 ⊗ q1 ⊗ q2
     let order = if seq.extrinsic { [2, 1, 0] } else { [0, 1, 2] };
-    let mut axis = [0usize; 3];
-    let mut part = [[T::ZERO; 2]; 3]; // [scalar cos, vector sin] of each factor
-    for (f, &k) in order.iter().enumerate() {
-        axis[f] = seq.axes[k];
-        let (sn, cs) = (angles[k] * T::HALF).sin_cos();
-        part[f] = [cs, sn];
+    let mut part = [[0.0f64; 2]; 3]; // [scalar cos, vector sin] of each factor
+    for (p, &k) in part.iter_mut().zip(&order) {
+        let (sn, cs) = (angles[k] * 0.5).sin_cos();
+        *p = [cs, sn];
     }
-    // the basis quaternion (component, sign) of each choice of parts: the
-    // product of ±1 unit quaternions, exact in any float type
-    let unit = |f: usize, vector: bool| {
-        let mut e = [T::ZERO; 4];
-        e[if vector { axis[f] } else { 3 }] = T::ONE;
-        e
-    };
-    let mut terms = [[(T::ZERO, T::ZERO); 2]; 4];
-    let mut count = [0usize; 4];
-    for choice in 0..8usize {
-        let v = [choice & 1 != 0, choice & 2 != 0, choice & 4 != 0];
-        let e = quat::mul(&quat::mul(&unit(0, v[0]), &unit(1, v[1])), &unit(2, v[2]));
-        let k = (0..4).find(|&k| e[k] != T::ZERO).unwrap_or(3);
-        let (x, y, z) = (
-            part[0][v[0] as usize],
-            part[1][v[1] as usize],
-            part[2][v[2] as usize],
-        );
-        // x y z = p + e exactly (to the last bit of the low part)
-        let (p1, e1) = two_prod(x, y);
-        let (p2, e2) = two_prod(p1, z);
+    // x y z = p + lo exactly (to the last bit of the low part)
+    let triple = |choice: u8, negative: bool| {
+        let x = part[0][(choice & 1) as usize];
+        let y = part[1][((choice >> 1) & 1) as usize];
+        let z = part[2][((choice >> 2) & 1) as usize];
+        let (p1, e1) = two_prod_f64::<F>(x, y);
+        let (p2, e2) = two_prod_f64::<F>(p1, z);
         let lo = e2 + e1 * z;
-        let (p2, lo) = if e[k] < T::ZERO { (-p2, -lo) } else { (p2, lo) };
-        terms[k][count[k].min(1)] = (p2, lo);
-        count[k] += 1;
-    }
-    let mut q = [T::ZERO; 4];
-    for k in 0..4 {
-        let [(a, la), (b, lb)] = terms[k];
+        if negative {
+            (-p2, -lo)
+        } else {
+            (p2, lo)
+        }
+    };
+    let mut q = [0.0f64; 4];
+    for (qk, &[(c1, n1), (c2, n2)]) in q.iter_mut().zip(&seq.terms) {
+        let (a, la) = triple(c1, n1);
+        let (b, lb) = triple(c2, n2);
         let (s, e) = two_sum(a, b);
-        q[k] = s + (e + (la + lb));
+        *qk = s + (e + (la + lb));
     }
     q
 }
@@ -587,6 +646,42 @@ mod tests {
             for seq in ["zxz", "ZXZ"] {
                 let (e, _) = rebuild_err(seq, &q);
                 assert!(e <= 4.0, "{seq} {q:?}: {e} eps");
+            }
+        }
+    }
+
+    #[test]
+    fn every_component_is_the_sum_of_two_triple_products() {
+        for seq in [
+            "xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz",
+        ] {
+            for s in [seq.to_string(), seq.to_uppercase()] {
+                let s = EulerSeq::parse(&s).unwrap();
+                let mut seen = [0u32; 4];
+                for (k, pair) in s.terms.iter().enumerate() {
+                    assert_ne!(pair[0].0, pair[1].0, "{s:?} component {k}");
+                    for &(c, _) in pair {
+                        seen[k] |= 1 << c;
+                    }
+                }
+                // the eight products are split two per component
+                assert_eq!(seen.iter().map(|m| m.count_ones()).sum::<u32>(), 8, "{s:?}");
+                assert_eq!(seen.iter().fold(0, |a, m| a | m), 0xff, "{s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn fma_and_dekker_sums_give_identical_quaternions() {
+        let mut x = 0.987_654_321f64;
+        for _ in 0..2000 {
+            x = (x * 3.7).fract();
+            let a = [6.0 * x - 3.0, (x * 11.0).fract() * 3.0 - 1.5, 1.0 - 2.0 * x];
+            for seq in ["xyz", "ZYX", "zxz", "YZY", "xzy", "XYX"] {
+                let s = EulerSeq::parse(seq).unwrap();
+                let p = to_quat_compensated::<true>(&s, &a);
+                let q = to_quat_compensated::<false>(&s, &a);
+                assert_eq!(p, q, "{seq} {a:?}");
             }
         }
     }

@@ -140,9 +140,12 @@ macro_rules! impl_real {
             fn sin_cos(self) -> (Self, Self) {
                 $t::sin_cos(self)
             }
+            /// In `f64` for both types: glibc's `atan2f` (through `atanf`)
+            /// is slower than its `atan2`, and rounding the `f64` result to
+            /// `f32` is at least as accurate.
             #[inline(always)]
             fn atan2(self, x: Self) -> Self {
-                $t::atan2(self, x)
+                f64::atan2(self as f64, x as f64) as $t
             }
             #[inline(always)]
             fn abs(self) -> Self {
