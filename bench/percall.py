@@ -17,9 +17,9 @@ import numpy as np
 import liekit
 
 
-def median_us(stmt, number: int, repeat: int) -> float:
+def median_us(stmt: str, ns: dict, number: int, repeat: int) -> float:
     """Median over ``repeat`` runs of the time per call of ``stmt``, in µs."""
-    runs = timeit.repeat(stmt, number=number, repeat=repeat)
+    runs = timeit.repeat(stmt, number=number, repeat=repeat, globals=ns)
     return statistics.median(runs) / number * 1e6
 
 
@@ -37,38 +37,36 @@ def main(argv=None) -> None:
     rng = np.random.default_rng(0)
     q1, q2 = rng.normal(size=4), rng.normal(size=4)
     q1 /= np.linalg.norm(q1)
-    v = rng.normal(size=3) * 0.5
-    p = rng.normal(size=3)
-    a, b = liekit.SO3.from_quat(q1), liekit.SO3.from_quat(q2)
+    ns = {
+        "SO3": liekit.SO3,
+        "q1": q1,
+        "v": rng.normal(size=3) * 0.5,
+        "p": rng.normal(size=3),
+        "a": liekit.SO3.from_quat(q1),
+        "b": liekit.SO3.from_quat(q2),
+    }
+    # statements, timed as written (no wrapper call around each one)
     cases = {
-        "a @ b": (lambda: a @ b, None),
-        "a.inverse()": (lambda: a.inverse(), None),
-        "SO3.exp(v)": (lambda: liekit.SO3.exp(v), None),
-        "a.log()": (lambda: a.log(), None),
-        "a.act(p)": (lambda: a.act(p), None),
-        "SO3.from_quat(q)": (lambda: liekit.SO3.from_quat(q1), None),
-        "a.as_matrix()": (lambda: a.as_matrix(), None),
+        "a @ b": ("a @ b", "sa * sb"),
+        "a.inverse()": ("a.inverse()", "sa.inv()"),
+        "SO3.exp(v)": ("SO3.exp(v)", "Rotation.from_rotvec(v)"),
+        "a.log()": ("a.log()", "sa.as_rotvec()"),
+        "a.act(p)": ("a.act(p)", "sa.apply(p)"),
+        "SO3.from_quat(q)": ("SO3.from_quat(q1)", "Rotation.from_quat(q1)"),
+        "a.as_matrix()": ("a.as_matrix()", "sa.as_matrix()"),
     }
     if Rotation is not None:
-        sa, sb = Rotation.from_quat(q1), Rotation.from_quat(q2)
-        peers = {
-            "a @ b": lambda: sa * sb,
-            "a.inverse()": lambda: sa.inv(),
-            "SO3.exp(v)": lambda: Rotation.from_rotvec(v),
-            "a.log()": lambda: sa.as_rotvec(),
-            "a.act(p)": lambda: sa.apply(p),
-            "SO3.from_quat(q)": lambda: Rotation.from_quat(q1),
-            "a.as_matrix()": lambda: sa.as_matrix(),
-        }
-        cases = {k: (f, peers[k]) for k, (f, _) in cases.items()}
+        ns.update(Rotation=Rotation, sa=Rotation.from_quat(q1), sb=Rotation.from_quat(q2))
+    else:
+        cases = {k: (ours, None) for k, (ours, _) in cases.items()}
     print(f"liekit {liekit.__version__}, numpy {np.__version__}; one element, float64")
     print(f"{'operation':<20}{'liekit µs':>11}{'scipy µs':>11}{'scipy/liekit':>14}")
     for name, (ours, theirs) in cases.items():
-        t = median_us(ours, number, repeat)
+        t = median_us(ours, ns, number, repeat)
         if theirs is None:
             print(f"{name:<20}{t:>11.3f}{'-':>11}{'-':>14}")
         else:
-            s = median_us(theirs, number, repeat)
+            s = median_us(theirs, ns, number, repeat)
             print(f"{name:<20}{t:>11.3f}{s:>11.3f}{s / t:>13.1f}x")
 
 

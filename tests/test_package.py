@@ -14,7 +14,7 @@ PKG = Path(liekit.__file__).parent
 
 def test_stub_lists_exactly_the_compiled_functions():
     tree = ast.parse((PKG / "_core.pyi").read_text())
-    stubbed = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
     compiled = {n for n in dir(_core) if not n.startswith("_") and callable(getattr(_core, n))}
     assert stubbed == compiled
     assert (PKG / "py.typed").exists()

@@ -28,8 +28,6 @@ from ._common import (
     result_dtype,
 )
 
-_new = object.__new__
-
 
 def call(fn, name: str, *arrays):
     """Calls a core kernel, coercing the inputs only if the core refuses them.
@@ -48,9 +46,7 @@ def call(fn, name: str, *arrays):
 
 def wrap(cls, params):
     """A ``cls`` holding ``params`` (which must satisfy the class invariant)."""
-    r = _new(cls)
-    r._q = params
-    return r
+    return cls._wrap(params)
 
 
 def _check_side(side: str) -> str:
@@ -63,14 +59,21 @@ def _rebuild(cls, params):
     return wrap(cls, freeze(np.array(params, order="C")))
 
 
-class LieGroup:
+class LieGroup(_core.Element):
     """Base class of the group classes: a batch of elements of any shape.
 
     Subclasses set the class attributes below; see :class:`liekit.SO3` for the
     user-facing documentation of each method.
+
+    The compiled base ``_core.Element`` holds the parameters (``_q``) and runs
+    ``a @ b``, ``inverse``, ``log``, ``as_matrix``, ``act`` and ``exp`` itself
+    for one float64 element; every other case comes back to the ``_*_py``
+    methods below.
     """
 
-    __slots__ = ("_q",)
+    __slots__ = ()
+    #: Group id the compiled base dispatches on (0 SO2, 1 SE2, 2 SO3, 3 SE3).
+    _gid: int
     # NumPy defers binary operators to us (so `G @ ndarray` is a TypeError).
     __array_ufunc__ = None
 
@@ -132,22 +135,19 @@ class LieGroup:
     def from_params(cls, params):
         """Elements from stored parameters ``(..., param_dim)``; the rotation part
         is normalized (any finite non-zero scale); NaN/inf or zero-norm raise."""
+        r = cls._from_params_one(params)
+        if r is not None:
+            return r
         return wrap(cls, call(cls._k_from_params, cls._param_name, params))
 
     @classmethod
-    def exp(cls, tangent, jacobians: bool = False):
-        """The exponential map: tangent vectors ``(..., dof)`` → elements (for
-        SO3 the rotation vectors of seed eqs. 8–10, as ``from_rotvec``).
-
-        With ``jacobians=True`` returns ``(X, J)`` with ``J = J_r(τ)``
-        ``(..., dof, dof)``, the right Jacobian: ``Exp(τ + δ) ≈ Exp(τ) Exp(J δ)``.
-        """
+    def _exp_py(cls, tangent, jacobians: bool = False):
+        """:meth:`exp` (the compiled base's) for all but one float64 element."""
         try:
             p = cls._k_exp(tangent)
         except TypeError:
             p = call(cls._k_exp, cls._tangent_name, tangent)
-        x = _new(cls)
-        x._q = p
+        x = cls._wrap(p)
         if not jacobians:
             return x
         return x, cls.right_jacobian(tangent)
@@ -210,21 +210,15 @@ class LieGroup:
         """float64 or float32."""
         return self._q.dtype
 
-    def log(self, jacobians: bool = False, out=None):
-        """The logarithm map: tangent vectors ``(..., dof)`` (principal value).
-
-        With ``jacobians=True`` returns ``(τ, J)`` with ``J = J_r⁻¹(τ)``:
-        ``Log(X Exp(δ)) ≈ τ + J δ``. ``out``: an optional C-contiguous array of
-        the result's shape and dtype to write into (it is returned).
-        """
+    def _log_py(self, jacobians: bool = False, out=None):
+        """:meth:`log` (the compiled base's) for all but one float64 element."""
         tau = self._k_log(self._q) if out is None else self._k_log(self._q, out)
         if not jacobians:
             return tau
         return tau, self._k_rjac_inv(tau)
 
-    def as_matrix(self, out=None) -> np.ndarray:
-        """Matrix representations, shape ``(..., matrix_dim, matrix_dim)``;
-        ``out``: an optional C-contiguous array of that shape and dtype to fill."""
+    def _as_matrix_py(self, out=None) -> np.ndarray:
+        """:meth:`as_matrix` (the compiled base's) for all but one float64 element."""
         return self._k_as_matrix(self._q) if out is None else self._k_as_matrix(self._q, out)
 
     # ------------------------------------------------------------- operations
@@ -247,30 +241,19 @@ class LieGroup:
             return z
         return z, self._bcast(other.inverse().adjoint(), z.shape), self._eye(z)
 
-    def __matmul__(self, other):
-        cls = type(self)
-        if type(other) is cls:  # the fast path: one element or a batch of the same class
-            try:
-                p = self._k_compose(self._q, other._q)
-            except TypeError:
-                p = call(self._k_compose, self._param_name, self._q, other._q)
-            r = _new(cls)
-            r._q = p
-            return r
-        if isinstance(other, LieGroup) and other._k_compose is self._k_compose:
-            try:
-                p = self._k_compose(self._q, other._q)
-            except TypeError:
-                p = call(self._k_compose, self._param_name, self._q, other._q)
-            r = _new(type(self))
-            r._q = p
-            return r
-        return NotImplemented
+    def _matmul_py(self, other):
+        """``self @ other`` (the compiled base's) for all but one float64 element."""
+        if not isinstance(other, LieGroup) or other._k_compose is not self._k_compose:
+            return NotImplemented
+        try:
+            p = self._k_compose(self._q, other._q)
+        except TypeError:
+            p = call(self._k_compose, self._param_name, self._q, other._q)
+        return type(self)._wrap(p)
 
-    def inverse(self, jacobians: bool = False):
-        """The group inverse. With ``jacobians=True`` returns ``(X⁻¹, −Ad(X))``."""
-        r = _new(type(self))
-        r._q = self._k_inverse(self._q)
+    def _inverse_py(self, jacobians: bool = False):
+        """:meth:`inverse` (the compiled base's) for all but one float64 element."""
+        r = type(self)._wrap(self._k_inverse(self._q))
         if not jacobians:
             return r
         return r, -self.adjoint()
@@ -279,18 +262,8 @@ class LieGroup:
         """Alias of :meth:`inverse`."""
         return self.inverse(jacobians=jacobians)
 
-    def act(self, points, jacobians: bool = False, out=None):
-        """The group action on points ``(..., point_dim)``; batch shapes broadcast;
-        the result dtype is NumPy's promotion of both (integers become float64).
-
-        With ``jacobians=True`` returns ``(p', J_self, J_point)``:
-        ``J_self`` ``(..., point_dim, dof)`` for a right perturbation of the
-        element (SO3: ``−R[p]×``; SE3: ``[R, −R[p]×]``; SO2: ``R[1]×p``; SE2:
-        ``[R, R[1]×p]``) and ``J_point = R`` ``(..., point_dim, point_dim)``.
-
-        ``out``: an optional C-contiguous array of the result's shape and dtype
-        to write into (it may be ``points`` itself, for an in-place update).
-        """
+    def _act_py(self, points, jacobians: bool = False, out=None):
+        """:meth:`act` (the compiled base's) for all but one float64 element."""
         if jacobians:
             return self._act_jacobians(points)
         if out is not None:

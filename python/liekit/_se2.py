@@ -44,6 +44,7 @@ class SE2(SEBase):
     matrix_dim = 3
     point_dim = 2
     param_dim = 4
+    _gid = 1
     _identity_params = (1.0, 0.0, 0.0, 0.0)
 
     @classmethod

@@ -40,6 +40,7 @@ class SE3(SEBase):
     matrix_dim = 4
     point_dim = 3
     param_dim = 7
+    _gid = 3
     _identity_params = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
 

@@ -37,6 +37,7 @@ class SO2(LieGroup):
     matrix_dim = 2
     point_dim = 2
     param_dim = 2
+    _gid = 0
     _identity_params = (1.0, 0.0)
 
     @classmethod

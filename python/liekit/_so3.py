@@ -24,7 +24,6 @@ from ._common import (
 
 __all__ = ["SO3", "GimbalLockWarning"]
 
-_new = object.__new__
 _exp = _core.so3_exp
 _from_quat = _core.so3_from_quat
 
@@ -73,6 +72,7 @@ class SO3(LieGroup):
     matrix_dim = 3
     point_dim = 3
     param_dim = 4
+    _gid = 2
     _identity_params = (0.0, 0.0, 0.0, 1.0)
     _param_name = "quaternions"
     _tangent_name = "rotation vectors"
@@ -102,7 +102,11 @@ class SO3(LieGroup):
             Wrong shape; a NaN or infinite entry; zero norm. The message names
             the index of the first bad quaternion.
         """
-        if scalar_first:
+        if not scalar_first:
+            r = cls._from_params_one(quat)
+            if r is not None:
+                return r
+        else:
             quat = as_float_array(quat, "quaternions")
             if quat.ndim == 0 or quat.shape[-1] != 4:
                 raise ValueError(f"quaternions must have shape (..., 4), got {quat.shape}")
@@ -111,9 +115,7 @@ class SO3(LieGroup):
             q = _from_quat(quat)
         except TypeError:
             q = call(_from_quat, "quaternions", quat)
-        r = _new(cls)
-        r._q = q
-        return r
+        return cls._wrap(q)
 
     @classmethod
     def from_matrix(cls, matrix, assume_valid: bool = False) -> SO3:
@@ -272,7 +274,7 @@ class SO3(LieGroup):
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
-    def as_matrix(self, out=None) -> np.ndarray:
+    def _as_matrix_py(self, out=None) -> np.ndarray:
         """Rotation matrices, shape ``(..., 3, 3)``:
         ``R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²`` (= ``I + 2w[v]× + 2[v]×²`` for
         a unit ``q``, but blind to the stored norm's rounding). ``out``: an
@@ -281,7 +283,7 @@ class SO3(LieGroup):
             return _core.so3_as_matrix(self._q)
         return _core.so3_as_matrix(self._q, out)
 
-    def log(self, jacobians: bool = False, out=None):
+    def _log_py(self, jacobians: bool = False, out=None):
         """The logarithm map ``SO(3) → so(3)``: rotation vectors ``(..., 3)``
         (with ``jacobians=True``: ``(ω, J_r⁻¹(ω))``).
 

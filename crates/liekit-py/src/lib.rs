@@ -5,6 +5,7 @@
 //! guarantees this) and returns an array of the same dtype. Bad elements raise
 //! `ValueError` naming the first bad index.
 
+mod element;
 mod groups;
 
 use liekit::batch::{self, BadElement};
@@ -152,11 +153,19 @@ fn shape_err(e: batch::ShapeMismatch) -> PyErr {
 
 /// Marks an array read-only (the parameter arrays held by group objects).
 fn freeze<T: Float>(a: Bound<'_, PyArrayDyn<T>>) -> Bound<'_, PyAny> {
+    freeze_any(a.into_any())
+}
+
+/// [`freeze`] of an array not typed yet (`a` must be a fresh ndarray).
+fn freeze_any(a: Bound<'_, PyAny>) -> Bound<'_, PyAny> {
+    let arr = a
+        .cast::<numpy::PyUntypedArray>()
+        .expect("freeze_any takes an ndarray");
     // SAFETY: clearing a flag bit of an array we own.
     unsafe {
-        (*a.as_array_ptr()).fields.flags &= !numpy::npyffi::NPY_ARRAY_WRITEABLE;
+        (*arr.as_array_ptr()).fields.flags &= !numpy::npyffi::NPY_ARRAY_WRITEABLE;
     }
-    a.into_any()
+    a
 }
 
 fn new_out<'py, T: Float>(
@@ -485,6 +494,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(so3_elemental, m)?)?;
     m.add_function(wrap_pyfunction!(so3_from_axis_angle, m)?)?;
     m.add_function(wrap_pyfunction!(so3_from_euler, m)?)?;
+    m.add_class::<element::Element>()?;
     m.add_function(wrap_pyfunction!(so3_as_euler, m)?)?;
     groups::register(m)?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;

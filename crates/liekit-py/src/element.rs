@@ -1,0 +1,462 @@
+//! `_core.Element`: the compiled base class of the Python group classes.
+//!
+//! It holds an element's parameters, either as the frozen NumPy array the
+//! Python layer reads as `_q`, or, for a single float64 element made by one of
+//! the fast paths below, inline (the array is then built on first access of
+//! `_q` and cached). The hot one-element operations, `a @ b`, `inverse`, `log`,
+//! `as_matrix`, `act` and `exp`, are methods of this class: for one float64
+//! element they run without any Python code or intermediate array, and for
+//! everything else (batches, float32, `jacobians=True`, `out=`, inputs that
+//! need coercion or raise) they call the Python implementations `_*_py` of
+//! `liekit/_base.py`, so every rule of the Python layer applies unchanged.
+//!
+//! The group is read once per object from the class attribute `_gid`
+//! (0 SO2, 1 SE2, 2 SO3, 3 SE3); a class without it always takes the Python
+//! path.
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyAttributeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyTuple, PyType};
+
+use liekit::{LieGroup, Se2, Se3, So2, So3};
+
+/// The most parameters of any group (SE3: quaternion + translation).
+const MAXP: usize = 7;
+/// `gid` not read from the class yet.
+const UNKNOWN: u8 = u8::MAX;
+/// The class has no `_gid`: always the Python path.
+const NONE: u8 = u8::MAX - 1;
+
+/// Runs `$body` with `$G` the group of `$gid` (float64) and `$P, $D, $N, $M`
+/// its parameter, tangent, point and matrix dimensions; `$none` otherwise.
+macro_rules! per_group {
+    ($gid:expr, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {
+        match $gid {
+            0 => {
+                type $G = So2<f64>;
+                const $P: usize = 2;
+                const $D: usize = 1;
+                const $N: usize = 2;
+                const $M: usize = 2;
+                $body
+            }
+            1 => {
+                type $G = Se2<f64>;
+                const $P: usize = 4;
+                const $D: usize = 3;
+                const $N: usize = 2;
+                const $M: usize = 3;
+                $body
+            }
+            2 => {
+                type $G = So3<f64>;
+                const $P: usize = 4;
+                const $D: usize = 3;
+                const $N: usize = 3;
+                const $M: usize = 3;
+                $body
+            }
+            3 => {
+                type $G = Se3<f64>;
+                const $P: usize = 7;
+                const $D: usize = 6;
+                const $N: usize = 3;
+                const $M: usize = 4;
+                $body
+            }
+            _ => $none,
+        }
+    };
+}
+
+fn param_count(gid: u8) -> usize {
+    per_group!(gid, _G, P, _D, _N, _M => P, else 0)
+}
+
+/// The base class of `liekit.SO2`, `SE2`, `SO3` and `SE3` (see the module
+/// docs of `liekit/_base.py` for the user-facing API).
+#[pyclass(subclass, module = "liekit._core", name = "Element")]
+pub(crate) struct Element {
+    gid: u8,
+    /// Inline parameters of a single float64 element (valid when `inline`).
+    one: [f64; MAXP],
+    inline: bool,
+    /// The frozen parameter array (built from `one` on demand).
+    arr: Option<Py<PyAny>>,
+}
+
+impl Element {
+    fn empty() -> Self {
+        Element {
+            gid: UNKNOWN,
+            one: [0.0; MAXP],
+            inline: false,
+            arr: None,
+        }
+    }
+}
+
+/// The group id of `obj`, read from its class once and cached.
+fn gid_of(obj: &Bound<'_, Element>) -> u8 {
+    let g = obj.borrow().gid;
+    if g != UNKNOWN {
+        return g;
+    }
+    let g = obj
+        .get_type()
+        .getattr(pyo3::intern!(obj.py(), "_gid"))
+        .and_then(|v| v.extract::<u8>())
+        .ok()
+        .filter(|&g| g <= 3)
+        .unwrap_or(NONE);
+    obj.borrow_mut().gid = g;
+    g
+}
+
+/// The parameters of `obj` if it is a single float64 element of group `gid`
+/// (read from its array once, then kept inline beside it: the array is
+/// read-only, so the two cannot diverge).
+fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<[f64; MAXP]> {
+    let mut e = obj.borrow_mut();
+    if e.inline {
+        return Some(e.one);
+    }
+    let one = {
+        let a = e
+            .arr
+            .as_ref()?
+            .bind(obj.py())
+            .cast::<PyArray1<f64>>()
+            .ok()?;
+        let p = param_count(gid);
+        if p == 0 || a.len() != p || !a.is_c_contiguous() {
+            return None;
+        }
+        // SAFETY: a contiguous float64 array of `p` elements, read with the GIL held.
+        pad(unsafe { a.as_slice().ok()? })
+    };
+    e.one = one;
+    e.inline = true;
+    Some(one)
+}
+
+/// A new, empty instance of the (Python) subclass `t`, made by the base's
+/// `tp_new` directly (without `type.__call__` and `__init__`).
+fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
+    let py = t.py();
+    // SAFETY: `tp_new` of `Element` (a pyo3 class) accepts any subtype of it
+    // and the (ignored) empty argument tuple; the result is an owned reference.
+    let obj = unsafe {
+        let base = <Element as pyo3::PyTypeInfo>::type_object_raw(py);
+        let slot = pyo3::ffi::PyType_GetSlot(base, pyo3::ffi::Py_tp_new);
+        let new: pyo3::ffi::newfunc = std::mem::transmute(slot);
+        let args = PyTuple::empty(py);
+        Bound::from_owned_ptr_or_err(
+            py,
+            new(t.as_ptr().cast(), args.as_ptr(), std::ptr::null_mut()),
+        )?
+    };
+    Ok(obj.cast_into::<Element>()?)
+}
+
+/// A new element of class `t` and group `gid` holding `p` inline.
+fn new_inline<'py>(t: &Bound<'py, PyType>, gid: u8, p: [f64; MAXP]) -> PyResult<Bound<'py, PyAny>> {
+    let obj = new_of(t)?;
+    {
+        let mut e = obj.borrow_mut();
+        e.gid = gid;
+        e.one = p;
+        e.inline = true;
+    }
+    Ok(obj.into_any())
+}
+
+/// A fresh, writeable float64 vector holding `data`.
+fn vec_array<'py>(py: Python<'py>, data: &[f64]) -> Bound<'py, PyAny> {
+    // SAFETY: every element is written just below, before the array is shared.
+    let a = unsafe { PyArray1::<f64>::new(py, [data.len()], false) };
+    // SAFETY: fresh, contiguous, not shared yet.
+    unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
+    a.into_any()
+}
+
+/// A fresh, writeable `m × m` float64 matrix holding `data` (row-major).
+fn mat_array<'py>(py: Python<'py>, m: usize, data: &[f64]) -> Bound<'py, PyAny> {
+    // SAFETY: every element is written just below, before the array is shared.
+    let a = unsafe { PyArray2::<f64>::new(py, [m, m], false) };
+    // SAFETY: fresh, contiguous, not shared yet.
+    unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
+    a.into_any()
+}
+
+/// `true` when a `jacobians=` argument asks for the plain result.
+fn plain(j: &Option<Bound<'_, PyAny>>) -> bool {
+    match j {
+        None => true,
+        Some(v) => v.is(PyBool::new(v.py(), false).as_any()),
+    }
+}
+
+/// The `jacobians=` value to pass on to the Python path.
+fn jac_arg<'py>(py: Python<'py>, j: Option<Bound<'py, PyAny>>) -> Bound<'py, PyAny> {
+    j.unwrap_or_else(|| PyBool::new(py, false).to_owned().into_any())
+}
+
+/// The values of a 1-D, C-contiguous, finite float64 array of length `n`.
+fn vector(x: &Bound<'_, PyAny>, n: usize) -> Option<[f64; MAXP]> {
+    let a = x.cast::<PyArray1<f64>>().ok()?;
+    if a.len() != n || !a.is_c_contiguous() {
+        return None;
+    }
+    // SAFETY: a contiguous float64 array, read with the GIL held.
+    let s = unsafe { a.as_slice().ok()? };
+    if !s.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let mut v = [0.0; MAXP];
+    v[..n].copy_from_slice(s);
+    Some(v)
+}
+
+/// `x` padded with zeros to [`MAXP`] entries.
+fn pad(x: &[f64]) -> [f64; MAXP] {
+    let mut p = [0.0; MAXP];
+    p[..x.len()].copy_from_slice(x);
+    p
+}
+
+fn arr<const K: usize>(x: &[f64]) -> [f64; K] {
+    x[..K].try_into().expect("length checked")
+}
+
+#[pymethods]
+impl Element {
+    #[new]
+    #[pyo3(signature = (*_args, **_kwargs))]
+    fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyAny>>) -> Self {
+        Element::empty()
+    }
+
+    /// An element of class `cls` holding the frozen parameter array `q`
+    /// (which must satisfy the group's invariant; internal).
+    #[classmethod]
+    fn _wrap<'py>(cls: &Bound<'py, PyType>, q: Py<PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let obj = new_of(cls)?;
+        obj.borrow_mut().arr = Some(q);
+        Ok(obj.into_any())
+    }
+
+    /// `from_params` of one float64 element given as a 1-D array of the
+    /// parameter count with finite entries and a rotation part of non-zero
+    /// norm; `None` for anything else (the caller then takes the general path,
+    /// which also raises the errors).
+    #[classmethod]
+    fn _from_params_one<'py>(
+        cls: &Bound<'py, PyType>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let py = cls.py();
+        let g = cls
+            .getattr(pyo3::intern!(py, "_gid"))
+            .and_then(|v| v.extract::<u8>())
+            .unwrap_or(NONE);
+        let r = per_group!(g, G, P, _D, _N, _M => {
+            vector(x, P).and_then(|p| G::from_params(&arr::<P>(&p)).ok()).map(|e| pad(&e.params()))
+        }, else None);
+        r.map(|r| new_inline(cls, g, r)).transpose()
+    }
+
+    /// The frozen parameter array (internal; the public view is `params`).
+    #[getter(_q)]
+    fn get_q(slf: &Bound<'_, Self>) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        let mut e = slf.borrow_mut();
+        if let Some(a) = &e.arr {
+            return Ok(a.clone_ref(py));
+        }
+        if !e.inline {
+            return Err(PyAttributeError::new_err(
+                "this element holds no parameters (build it with a constructor such as from_params)",
+            ));
+        }
+        let p = param_count(e.gid);
+        let a = vec_array(py, &e.one[..p]);
+        let a = crate::freeze_any(a).unbind();
+        e.arr = Some(a.clone_ref(py));
+        Ok(a)
+    }
+
+    #[setter(_q)]
+    fn set_q(&mut self, v: Py<PyAny>) {
+        self.arr = Some(v);
+        self.inline = false;
+    }
+
+    /// Group product `self ∘ other` (`other` applied first), broadcast over
+    /// batch shapes; see `compose`.
+    fn __matmul__<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if let Ok(o) = other.cast::<Element>() {
+            let g = gid_of(slf);
+            if g == gid_of(o) {
+                if let (Some(a), Some(b)) = (single(slf, g), single(o, g)) {
+                    let r = per_group!(g, G, P, _D, _N, _M => {
+                        let x = G::from_params_unchecked(&arr::<P>(&a));
+                        let y = G::from_params_unchecked(&arr::<P>(&b));
+                        Some(pad(&x.compose(&y).params()))
+                    }, else None);
+                    if let Some(r) = r {
+                        return new_inline(&slf.get_type(), g, r);
+                    }
+                }
+            }
+        }
+        slf.call_method1(pyo3::intern!(slf.py(), "_matmul_py"), (other,))
+    }
+
+    /// The group inverse. With `jacobians=True` returns `(X⁻¹, −Ad(X))`.
+    #[pyo3(signature = (jacobians=None))]
+    fn inverse<'py>(
+        slf: &Bound<'py, Self>,
+        jacobians: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if plain(&jacobians) {
+            let g = gid_of(slf);
+            if let Some(a) = single(slf, g) {
+                let r = per_group!(g, G, P, _D, _N, _M => {
+                    Some(pad(&G::from_params_unchecked(&arr::<P>(&a)).inverse().params()))
+                }, else None);
+                if let Some(r) = r {
+                    return new_inline(&slf.get_type(), g, r);
+                }
+            }
+        }
+        let py = slf.py();
+        slf.call_method1(pyo3::intern!(py, "_inverse_py"), (jac_arg(py, jacobians),))
+    }
+
+    /// The logarithm map: tangent vectors `(..., dof)` (principal value).
+    ///
+    /// With `jacobians=True` returns `(τ, J)` with `J = J_r⁻¹(τ)`:
+    /// `Log(X Exp(δ)) ≈ τ + J δ`. `out`: an optional C-contiguous array of the
+    /// result's shape and dtype to write into (it is returned). The formulas
+    /// per group are in docs/groups.md (SO3: `θ = 2 atan2(‖v‖, |w|)`,
+    /// `ω = sign(w) θ v/‖v‖`, a series for small `‖v‖`).
+    #[pyo3(signature = (jacobians=None, out=None))]
+    fn log<'py>(
+        slf: &Bound<'py, Self>,
+        jacobians: Option<Bound<'py, PyAny>>,
+        out: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        if plain(&jacobians) && out.is_none() {
+            let g = gid_of(slf);
+            if let Some(a) = single(slf, g) {
+                let r = per_group!(g, G, P, _D, _N, _M => {
+                    Some(vec_array(py, &G::from_params_unchecked(&arr::<P>(&a)).log()))
+                }, else None);
+                if let Some(r) = r {
+                    return Ok(r);
+                }
+            }
+        }
+        let out = out.unwrap_or_else(|| py.None().into_bound(py));
+        slf.call_method1(pyo3::intern!(py, "_log_py"), (jac_arg(py, jacobians), out))
+    }
+
+    /// Matrix representations, shape `(..., matrix_dim, matrix_dim)`; `out`: an
+    /// optional C-contiguous array of that shape and dtype to fill. SO3:
+    /// `R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²`.
+    #[pyo3(signature = (out=None))]
+    fn as_matrix<'py>(
+        slf: &Bound<'py, Self>,
+        out: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        if out.is_none() {
+            let g = gid_of(slf);
+            if let Some(a) = single(slf, g) {
+                let r = per_group!(g, G, P, _D, _N, M => {
+                    Some(mat_array(py, M, G::from_params_unchecked(&arr::<P>(&a)).to_matrix().as_ref()))
+                }, else None);
+                if let Some(r) = r {
+                    return Ok(r);
+                }
+            }
+        }
+        let out = out.unwrap_or_else(|| py.None().into_bound(py));
+        slf.call_method1(pyo3::intern!(py, "_as_matrix_py"), (out,))
+    }
+
+    /// The group action on points `(..., point_dim)`; batch shapes broadcast;
+    /// the result dtype is NumPy's promotion of both (integers become float64).
+    ///
+    /// With `jacobians=True` returns `(p', J_self, J_point)`: `J_self`
+    /// `(..., point_dim, dof)` for a right perturbation of the element (SO3:
+    /// `−R[p]×`; SE3: `[R, −R[p]×]`; SO2: `R[1]×p`; SE2: `[R, R[1]×p]`) and
+    /// `J_point = R` `(..., point_dim, point_dim)`. `out`: an optional
+    /// C-contiguous array of the result's shape and dtype to write into (it
+    /// may be `points` itself, for an in-place update).
+    #[pyo3(signature = (points, jacobians=None, out=None))]
+    fn act<'py>(
+        slf: &Bound<'py, Self>,
+        points: &Bound<'py, PyAny>,
+        jacobians: Option<Bound<'py, PyAny>>,
+        out: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        if plain(&jacobians) && out.is_none() {
+            let g = gid_of(slf);
+            if let Some(a) = single(slf, g) {
+                let r = per_group!(g, G, P, _D, N, _M => {
+                    vector(points, N).map(|p| {
+                        let y = G::from_params_unchecked(&arr::<P>(&a)).act(&arr::<N>(&p));
+                        vec_array(py, &y)
+                    })
+                }, else None);
+                if let Some(r) = r {
+                    return Ok(r);
+                }
+            }
+        }
+        let out = out.unwrap_or_else(|| py.None().into_bound(py));
+        slf.call_method1(
+            pyo3::intern!(py, "_act_py"),
+            (points, jac_arg(py, jacobians), out),
+        )
+    }
+
+    /// The exponential map: tangent vectors `(..., dof)` → elements (for SO3
+    /// the rotation vectors of seed eqs. 8–10, as `from_rotvec`).
+    ///
+    /// With `jacobians=True` returns `(X, J)` with `J = J_r(τ)`
+    /// `(..., dof, dof)`, the right Jacobian: `Exp(τ + δ) ≈ Exp(τ) Exp(J δ)`.
+    #[classmethod]
+    #[pyo3(signature = (tangent, jacobians=None))]
+    fn exp<'py>(
+        cls: &Bound<'py, PyType>,
+        tangent: &Bound<'py, PyAny>,
+        jacobians: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = cls.py();
+        if plain(&jacobians) {
+            let g = cls
+                .getattr(pyo3::intern!(py, "_gid"))
+                .and_then(|v| v.extract::<u8>())
+                .unwrap_or(NONE);
+            let r = per_group!(g, G, _P, D, _N, _M => {
+                vector(tangent, D).map(|t| pad(&G::exp(&arr::<D>(&t)).params()))
+            }, else None);
+            if let Some(r) = r {
+                return new_inline(cls, g, r);
+            }
+        }
+        cls.call_method1(
+            pyo3::intern!(py, "_exp_py"),
+            (tangent, jac_arg(py, jacobians)),
+        )
+    }
+}
