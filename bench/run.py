@@ -386,6 +386,7 @@ def run(sizes, budget: float, quick: bool):
         p = rng.normal(size=(big, 3))
         buf3, buf9 = np.empty((big, 3)), np.empty((big, 3, 3))
         with_out = {
+            "from_quat+as_matrix": lambda: SO3.from_quat(q).as_matrix(out=buf9),
             "SO3 act 1×N": lambda: a1.act(p, out=buf3),
         }
         for op, nbytes in TRAFFIC.items():

@@ -9,6 +9,8 @@ never pays for coercion it does not need.
 
 from __future__ import annotations
 
+import operator
+
 import numpy as np
 
 FLOAT_DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
@@ -64,11 +66,17 @@ def freeze(a: np.ndarray) -> np.ndarray:
 
 
 def normalize_shape(shape) -> tuple[int, ...]:
-    """``3`` → ``(3,)``; a sequence of non-negative ints → a tuple."""
-    if isinstance(shape, (int, np.integer)):
-        shape = (int(shape),)
+    """``3`` → ``(3,)``; a sequence of non-negative ints → a tuple.
+
+    Entries must be integers (``operator.index``): ``2.5``, ``"2"`` or ``True``
+    raise ``TypeError`` rather than being truncated or parsed."""
+    if isinstance(shape, (str, bytes)):
+        raise TypeError(f"shape must be an int or a tuple of ints, got {shape!r}")
     try:
-        out = tuple(int(d) for d in shape)
+        dims = (shape,) if not hasattr(shape, "__iter__") else tuple(shape)
+        if any(isinstance(d, (bool, np.bool_)) for d in dims):
+            raise TypeError
+        out = tuple(operator.index(d) for d in dims)
     except TypeError:
         raise TypeError(f"shape must be an int or a tuple of ints, got {shape!r}") from None
     if any(d < 0 for d in out):
