@@ -106,3 +106,10 @@ def test_bad_input_still_raises_clearly(cls):
 def test_an_element_without_parameters_says_so():
     with pytest.raises(AttributeError, match="holds no parameters"):
         _ = SE3().params
+
+
+def test_wrap_refuses_classes_that_are_not_groups():
+    from liekit import _core
+
+    with pytest.raises(TypeError, match="not a liekit group class"):
+        _core.wrap(dict, np.zeros(4))

@@ -44,9 +44,9 @@ def call(fn, name: str, *arrays):
         return fn(*[a.astype(dt, copy=False) for a in arrs])
 
 
-def wrap(cls, params):
-    """A ``cls`` holding ``params`` (which must satisfy the class invariant)."""
-    return cls._wrap(params)
+#: ``wrap(cls, params)``: a ``cls`` holding the frozen ``params`` (which must
+#: satisfy the class invariant).
+wrap = _core.wrap
 
 
 def _check_side(side: str) -> str:
@@ -147,7 +147,7 @@ class LieGroup(_core.Element):
             p = cls._k_exp(tangent)
         except TypeError:
             p = call(cls._k_exp, cls._tangent_name, tangent)
-        x = cls._wrap(p)
+        x = wrap(cls, p)
         if not jacobians:
             return x
         return x, cls.right_jacobian(tangent)
@@ -249,11 +249,11 @@ class LieGroup(_core.Element):
             p = self._k_compose(self._q, other._q)
         except TypeError:
             p = call(self._k_compose, self._param_name, self._q, other._q)
-        return type(self)._wrap(p)
+        return wrap(type(self), p)
 
     def _inverse_py(self, jacobians: bool = False):
         """:meth:`inverse` (the compiled base's) for all but one float64 element."""
-        r = type(self)._wrap(self._k_inverse(self._q))
+        r = wrap(type(self), self._k_inverse(self._q))
         if not jacobians:
             return r
         return r, -self.adjoint()

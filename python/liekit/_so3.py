@@ -115,7 +115,7 @@ class SO3(LieGroup):
             q = _from_quat(quat)
         except TypeError:
             q = call(_from_quat, "quaternions", quat)
-        return cls._wrap(q)
+        return wrap(cls, q)
 
     @classmethod
     def from_matrix(cls, matrix, assume_valid: bool = False) -> SO3:

@@ -145,6 +145,12 @@ fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<[f64; MAXP]> {
 /// `tp_new` directly (without `type.__call__` and `__init__`).
 fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
     let py = t.py();
+    if !t.is_subclass_of::<Element>()? {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{} is not a liekit group class",
+            t.name()?
+        )));
+    }
     // SAFETY: `tp_new` of `Element` (a pyo3 class) accepts any subtype of it
     // and the (ignored) empty argument tuple; the result is an owned reference.
     let obj = unsafe {
@@ -230,21 +236,23 @@ fn arr<const K: usize>(x: &[f64]) -> [f64; K] {
     x[..K].try_into().expect("length checked")
 }
 
+/// An element of class `cls` (a subclass of `Element`) holding the frozen
+/// parameter array `q`, which must satisfy the group's invariant (internal;
+/// a plain function, which is cheaper to call than a classmethod of the
+/// Python subclass).
+#[pyfunction]
+pub(crate) fn wrap<'py>(cls: &Bound<'py, PyType>, q: Py<PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let obj = new_of(cls)?;
+    obj.borrow_mut().arr = Some(q);
+    Ok(obj.into_any())
+}
+
 #[pymethods]
 impl Element {
     #[new]
     #[pyo3(signature = (*_args, **_kwargs))]
     fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyAny>>) -> Self {
         Element::empty()
-    }
-
-    /// An element of class `cls` holding the frozen parameter array `q`
-    /// (which must satisfy the group's invariant; internal).
-    #[classmethod]
-    fn _wrap<'py>(cls: &Bound<'py, PyType>, q: Py<PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let obj = new_of(cls)?;
-        obj.borrow_mut().arr = Some(q);
-        Ok(obj.into_any())
     }
 
     /// `from_params` of one float64 element given as a 1-D array of the

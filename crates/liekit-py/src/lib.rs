@@ -419,11 +419,20 @@ fn so3_from_euler<'py>(
     let s = parse_seq(seq)?;
     with_float!(angles, "angles", T => {
         let inp = Input::<T>::new(angles, "angles", &[3])?;
-        check_finite("angles", &inp, 3)?;
         let out = new_out::<T>(py, inp.batch, &[4]);
         let o = out_slice(&out);
         let data = inp.data();
-        run(py, inp.len(), || batch::map::<T, 3, 4>(data, o, |a| euler::to_quat(&s, a)));
+        // the finiteness check runs inside the (parallel) pass, not before it
+        run(py, inp.len(), || {
+            batch::try_map::<T, 3, 4>(data, o, |a| {
+                if a.iter().all(|x| x.is_finite()) {
+                    Ok(euler::to_quat(&s, a))
+                } else {
+                    Err("has a NaN or infinite entry")
+                }
+            })
+        })
+        .map_err(|e| bad("angles", inp.batch, e))?;
         Ok(freeze(out))
     })
 }
@@ -495,6 +504,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(so3_from_axis_angle, m)?)?;
     m.add_function(wrap_pyfunction!(so3_from_euler, m)?)?;
     m.add_class::<element::Element>()?;
+    m.add_function(wrap_pyfunction!(element::wrap, m)?)?;
     m.add_function(wrap_pyfunction!(so3_as_euler, m)?)?;
     groups::register(m)?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;
