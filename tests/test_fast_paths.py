@@ -19,22 +19,24 @@ def _one(cls, seed=0):
     return cls.exp(tau)[0], tau[0]
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("cls", GROUPS)
-def test_fast_paths_equal_the_batch_kernels(cls):
+def test_fast_paths_equal_the_batch_kernels(cls, dtype):
     rng = np.random.default_rng(1)
     for _ in range(5):
-        tau = rng.normal(size=(2, cls.dof))
-        pts = rng.normal(size=(cls.point_dim,))
+        tau = rng.normal(size=(2, cls.dof)).astype(dtype)
+        pts = rng.normal(size=(cls.point_dim,)).astype(dtype)
         batch = cls.exp(tau)  # batch path
         a, b = cls.exp(tau[0]), cls.exp(tau[1])  # fast path (inline results)
+        assert a.dtype == dtype and a.log().dtype == dtype and (a @ b).dtype == dtype
         np.testing.assert_array_equal(a.params, batch.params[0])
         np.testing.assert_array_equal((a @ b).params, (batch[:1] @ batch[1:]).params[0])
         np.testing.assert_array_equal(a.inverse().params, batch.inverse().params[0])
         np.testing.assert_array_equal(a.log(), batch.log()[0])
         np.testing.assert_array_equal(a.as_matrix(), batch.as_matrix()[0])
         np.testing.assert_array_equal(a.act(pts), batch[:1].act(pts[None])[0])
-        scaled = cls.from_params(batch.params[1:] * 3.0).params[0]
-        np.testing.assert_array_equal(cls.from_params(b.params * 3.0).params, scaled)
+        scaled = cls.from_params(batch.params[1:] * dtype(3.0)).params[0]
+        np.testing.assert_array_equal(cls.from_params(b.params * dtype(3.0)).params, scaled)
 
 
 @pytest.mark.parametrize("cls", GROUPS)

@@ -1,14 +1,15 @@
 //! `_core.Element`: the compiled base class of the Python group classes.
 //!
 //! It holds an element's parameters, either as the frozen NumPy array the
-//! Python layer reads as `_q`, or, for a single float64 element made by one of
-//! the fast paths below, inline (the array is then built on first access of
-//! `_q` and cached). The hot one-element operations, `a @ b`, `inverse`, `log`,
-//! `as_matrix`, `act` and `exp`, are methods of this class: for one float64
-//! element they run without any Python code or intermediate array, and for
-//! everything else (batches, float32, `jacobians=True`, `out=`, inputs that
-//! need coercion or raise) they call the Python implementations `_*_py` of
-//! `liekit/_base.py`, so every rule of the Python layer applies unchanged.
+//! Python layer reads as `_q`, or, for a single element made by one of the
+//! fast paths below, inline (the array is then built on first access of `_q`
+//! and cached). The hot one-element operations, `a @ b`, `inverse`, `log`,
+//! `as_matrix`, `act`, `exp` and `from_params`, are methods of this class: for
+//! one element (float64, or float32 with float32 operands) they run without
+//! any Python code or intermediate array, and for everything else (batches,
+//! mixed dtypes, `jacobians=True`, `out=`, inputs that need coercion or raise)
+//! they call the Python implementations `_*_py` of `liekit/_base.py`, so every
+//! rule of the Python layer applies unchanged.
 //!
 //! The group is read once per object from the class attribute `_gid`
 //! (0 SO2, 1 SE2, 2 SO3, 3 SE3); a class without it always takes the Python
@@ -19,7 +20,7 @@ use pyo3::exceptions::PyAttributeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyTuple, PyType};
 
-use liekit::{LieGroup, Se2, Se3, So2, So3};
+use liekit::{LieGroup, Real, Se2, Se3, So2, So3};
 
 /// The most parameters of any group (SE3: quaternion + translation).
 const MAXP: usize = 7;
@@ -28,50 +29,53 @@ const UNKNOWN: u8 = u8::MAX;
 /// The class has no `_gid`: always the Python path.
 const NONE: u8 = u8::MAX - 1;
 
-/// Runs `$body` with `$G` the group of `$gid` (float64) and `$P, $D, $N, $M`
-/// its parameter, tangent, point and matrix dimensions; `$none` otherwise.
+/// Runs `$body` with `$G` the group of `$gid` over the scalar `$T` and
+/// `$P, $D, $N, $M` its parameter, tangent, point and matrix dimensions;
+/// `$none` for an unknown group.
 macro_rules! per_group {
-    ($gid:expr, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {
+    ($gid:expr, $T:ty, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {{
+        macro_rules! arm {
+            ($group:ident, $p:literal, $d:literal, $n:literal, $m:literal) => {{
+                #[allow(dead_code)]
+                type $G = $group<$T>;
+                #[allow(dead_code)]
+                const $P: usize = $p;
+                #[allow(dead_code)]
+                const $D: usize = $d;
+                #[allow(dead_code)]
+                const $N: usize = $n;
+                #[allow(dead_code)]
+                const $M: usize = $m;
+                $body
+            }};
+        }
         match $gid {
-            0 => {
-                type $G = So2<f64>;
-                const $P: usize = 2;
-                const $D: usize = 1;
-                const $N: usize = 2;
-                const $M: usize = 2;
-                $body
-            }
-            1 => {
-                type $G = Se2<f64>;
-                const $P: usize = 4;
-                const $D: usize = 3;
-                const $N: usize = 2;
-                const $M: usize = 3;
-                $body
-            }
-            2 => {
-                type $G = So3<f64>;
-                const $P: usize = 4;
-                const $D: usize = 3;
-                const $N: usize = 3;
-                const $M: usize = 3;
-                $body
-            }
-            3 => {
-                type $G = Se3<f64>;
-                const $P: usize = 7;
-                const $D: usize = 6;
-                const $N: usize = 3;
-                const $M: usize = 4;
-                $body
-            }
+            0 => arm!(So2, 2, 1, 2, 2),
+            1 => arm!(Se2, 4, 3, 2, 3),
+            2 => arm!(So3, 4, 3, 3, 3),
+            3 => arm!(Se3, 7, 6, 3, 4),
             _ => $none,
+        }
+    }};
+}
+
+/// [`per_group!`] for the scalar type of `$f32` (`true`: float32).
+macro_rules! per_group_dt {
+    ($f32:expr, $gid:expr, $T:ident, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {
+        if $f32 {
+            #[allow(dead_code)]
+            type $T = f32;
+            per_group!($gid, f32, $G, $P, $D, $N, $M => $body, else $none)
+        } else {
+            #[allow(dead_code)]
+            type $T = f64;
+            per_group!($gid, f64, $G, $P, $D, $N, $M => $body, else $none)
         }
     };
 }
 
 fn param_count(gid: u8) -> usize {
-    per_group!(gid, _G, P, _D, _N, _M => P, else 0)
+    per_group!(gid, f64, _G, P, _D, _N, _M => P, else 0)
 }
 
 /// The base class of `liekit.SO2`, `SE2`, `SO3` and `SE3` (see the module
@@ -79,8 +83,11 @@ fn param_count(gid: u8) -> usize {
 #[pyclass(subclass, module = "liekit._core", name = "Element")]
 pub(crate) struct Element {
     gid: u8,
-    /// Inline parameters of a single float64 element (valid when `inline`).
+    /// Inline parameters of a single element (valid when `inline`); float32
+    /// values are held exactly as float64.
     one: [f64; MAXP],
+    /// The dtype of the inline parameters: float32 when `true`.
+    f32: bool,
     inline: bool,
     /// The frozen parameter array (built from `one` on demand).
     arr: Option<Py<PyAny>>,
@@ -91,11 +98,15 @@ impl Element {
         Element {
             gid: UNKNOWN,
             one: [0.0; MAXP],
+            f32: false,
             inline: false,
             arr: None,
         }
     }
 }
+
+/// One element's parameters and whether they are float32.
+type One = ([f64; MAXP], bool);
 
 /// The group id of `obj`, read from its class once and cached.
 fn gid_of(obj: &Bound<'_, Element>) -> u8 {
@@ -103,42 +114,62 @@ fn gid_of(obj: &Bound<'_, Element>) -> u8 {
     if g != UNKNOWN {
         return g;
     }
-    let g = obj
-        .get_type()
-        .getattr(pyo3::intern!(obj.py(), "_gid"))
-        .and_then(|v| v.extract::<u8>())
-        .ok()
-        .filter(|&g| g <= 3)
-        .unwrap_or(NONE);
+    let g = class_gid(&obj.get_type());
     obj.borrow_mut().gid = g;
     g
 }
 
-/// The parameters of `obj` if it is a single float64 element of group `gid`
-/// (read from its array once, then kept inline beside it: the array is
-/// read-only, so the two cannot diverge).
-fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<[f64; MAXP]> {
-    let mut e = obj.borrow_mut();
-    if e.inline {
-        return Some(e.one);
-    }
-    let one = {
-        let a = e
-            .arr
-            .as_ref()?
-            .bind(obj.py())
-            .cast::<PyArray1<f64>>()
-            .ok()?;
-        let p = param_count(gid);
-        if p == 0 || a.len() != p || !a.is_c_contiguous() {
+/// The group id of a class (its `_gid`), or [`NONE`].
+fn class_gid(cls: &Bound<'_, PyType>) -> u8 {
+    cls.getattr(pyo3::intern!(cls.py(), "_gid"))
+        .and_then(|v| v.extract::<u8>())
+        .ok()
+        .filter(|&g| g <= 3)
+        .unwrap_or(NONE)
+}
+
+/// The values of a 1-D, C-contiguous float64 or float32 array of length `n`
+/// (and whether it is float32); `finite`: only if every entry is finite.
+fn vector(x: &Bound<'_, PyAny>, n: usize, finite: bool) -> Option<One> {
+    fn read<T: numpy::Element + Copy + Into<f64>>(
+        a: &Bound<'_, PyArray1<T>>,
+        n: usize,
+        finite: bool,
+    ) -> Option<[f64; MAXP]> {
+        if n == 0 || a.len() != n || !a.is_c_contiguous() {
             return None;
         }
-        // SAFETY: a contiguous float64 array of `p` elements, read with the GIL held.
-        pad(unsafe { a.as_slice().ok()? })
-    };
+        // SAFETY: a contiguous array of `n` elements, read with the GIL held.
+        let s = unsafe { a.as_slice().ok()? };
+        let mut v = [0.0; MAXP];
+        for (d, &x) in v.iter_mut().zip(s) {
+            *d = x.into();
+        }
+        if finite && !v.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        Some(v)
+    }
+    if let Ok(a) = x.cast::<PyArray1<f64>>() {
+        return read(a, n, finite).map(|v| (v, false));
+    }
+    let a = x.cast::<PyArray1<f32>>().ok()?;
+    read(a, n, finite).map(|v| (v, true))
+}
+
+/// The parameters of `obj` if it is a single float64 or float32 element of
+/// group `gid` (read from its array once, then kept inline beside it: the
+/// array is read-only, so the two cannot diverge).
+fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<One> {
+    let mut e = obj.borrow_mut();
+    if e.inline {
+        return Some((e.one, e.f32));
+    }
+    let (one, f32) = vector(e.arr.as_ref()?.bind(obj.py()), param_count(gid), false)?;
     e.one = one;
+    e.f32 = f32;
     e.inline = true;
-    Some(one)
+    Some((one, f32))
 }
 
 /// A new, empty instance of the (Python) subclass `t`, made by the base's
@@ -152,7 +183,8 @@ fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
         )));
     }
     // SAFETY: `tp_new` of `Element` (a pyo3 class) accepts any subtype of it
-    // and the (ignored) empty argument tuple; the result is an owned reference.
+    // (checked above) and the (ignored) empty argument tuple; the result is an
+    // owned reference.
     let obj = unsafe {
         let base = <Element as pyo3::PyTypeInfo>::type_object_raw(py);
         let slot = pyo3::ffi::PyType_GetSlot(base, pyo3::ffi::Py_tp_new);
@@ -167,30 +199,35 @@ fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
 }
 
 /// A new element of class `t` and group `gid` holding `p` inline.
-fn new_inline<'py>(t: &Bound<'py, PyType>, gid: u8, p: [f64; MAXP]) -> PyResult<Bound<'py, PyAny>> {
+fn new_inline<'py>(t: &Bound<'py, PyType>, gid: u8, (p, f32): One) -> PyResult<Bound<'py, PyAny>> {
     let obj = new_of(t)?;
     {
         let mut e = obj.borrow_mut();
         e.gid = gid;
         e.one = p;
+        e.f32 = f32;
         e.inline = true;
     }
     Ok(obj.into_any())
 }
 
-/// A fresh, writeable float64 vector holding `data`.
-fn vec_array<'py>(py: Python<'py>, data: &[f64]) -> Bound<'py, PyAny> {
+/// A fresh, writeable vector holding `data`.
+fn vec_array<'py, T: numpy::Element + Copy>(py: Python<'py>, data: &[T]) -> Bound<'py, PyAny> {
     // SAFETY: every element is written just below, before the array is shared.
-    let a = unsafe { PyArray1::<f64>::new(py, [data.len()], false) };
+    let a = unsafe { PyArray1::<T>::new(py, [data.len()], false) };
     // SAFETY: fresh, contiguous, not shared yet.
     unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
     a.into_any()
 }
 
-/// A fresh, writeable `m × m` float64 matrix holding `data` (row-major).
-fn mat_array<'py>(py: Python<'py>, m: usize, data: &[f64]) -> Bound<'py, PyAny> {
+/// A fresh, writeable `m × m` matrix holding `data` (row-major).
+fn mat_array<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    m: usize,
+    data: &[T],
+) -> Bound<'py, PyAny> {
     // SAFETY: every element is written just below, before the array is shared.
-    let a = unsafe { PyArray2::<f64>::new(py, [m, m], false) };
+    let a = unsafe { PyArray2::<T>::new(py, [m, m], false) };
     // SAFETY: fresh, contiguous, not shared yet.
     unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
     a.into_any()
@@ -209,31 +246,18 @@ fn jac_arg<'py>(py: Python<'py>, j: Option<Bound<'py, PyAny>>) -> Bound<'py, PyA
     j.unwrap_or_else(|| PyBool::new(py, false).to_owned().into_any())
 }
 
-/// The values of a 1-D, C-contiguous, finite float64 array of length `n`.
-fn vector(x: &Bound<'_, PyAny>, n: usize) -> Option<[f64; MAXP]> {
-    let a = x.cast::<PyArray1<f64>>().ok()?;
-    if a.len() != n || !a.is_c_contiguous() {
-        return None;
-    }
-    // SAFETY: a contiguous float64 array, read with the GIL held.
-    let s = unsafe { a.as_slice().ok()? };
-    if !s.iter().all(|v| v.is_finite()) {
-        return None;
-    }
-    let mut v = [0.0; MAXP];
-    v[..n].copy_from_slice(s);
-    Some(v)
-}
-
-/// `x` padded with zeros to [`MAXP`] entries.
-fn pad(x: &[f64]) -> [f64; MAXP] {
+/// Parameters of type `T` padded with zeros to [`MAXP`] float64 entries.
+fn pad<T: Real>(x: &[T], f32: bool) -> One {
     let mut p = [0.0; MAXP];
-    p[..x.len()].copy_from_slice(x);
-    p
+    for (d, s) in p.iter_mut().zip(x) {
+        *d = s.to_f64();
+    }
+    (p, f32)
 }
 
-fn arr<const K: usize>(x: &[f64]) -> [f64; K] {
-    x[..K].try_into().expect("length checked")
+/// The first `K` entries of `x` as `T` (exact: they were `T` values).
+fn arr<T: Real, const K: usize>(x: &[f64]) -> [T; K] {
+    core::array::from_fn(|i| T::from_f64(x[i]))
 }
 
 /// An element of class `cls` (a subclass of `Element`) holding the frozen
@@ -255,22 +279,21 @@ impl Element {
         Element::empty()
     }
 
-    /// `from_params` of one float64 element given as a 1-D array of the
-    /// parameter count with finite entries and a rotation part of non-zero
-    /// norm; `None` for anything else (the caller then takes the general path,
-    /// which also raises the errors).
+    /// `from_params` of one element given as a 1-D float64 or float32 array
+    /// of the parameter count with finite entries and a rotation part of
+    /// non-zero norm; `None` for anything else (the caller then takes the
+    /// general path, which also raises the errors).
     #[classmethod]
     fn _from_params_one<'py>(
         cls: &Bound<'py, PyType>,
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let py = cls.py();
-        let g = cls
-            .getattr(pyo3::intern!(py, "_gid"))
-            .and_then(|v| v.extract::<u8>())
-            .unwrap_or(NONE);
-        let r = per_group!(g, G, P, _D, _N, _M => {
-            vector(x, P).and_then(|p| G::from_params(&arr::<P>(&p)).ok()).map(|e| pad(&e.params()))
+        let g = class_gid(cls);
+        let Some((p, f32)) = vector(x, param_count(g), true) else {
+            return Ok(None);
+        };
+        let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
+            G::from_params(&arr::<T, P>(&p)).ok().map(|e| pad(&e.params(), f32))
         }, else None);
         r.map(|r| new_inline(cls, g, r)).transpose()
     }
@@ -289,7 +312,12 @@ impl Element {
             ));
         }
         let p = param_count(e.gid);
-        let a = vec_array(py, &e.one[..p]);
+        let a = if e.f32 {
+            let v: Vec<f32> = e.one[..p].iter().map(|&x| x as f32).collect();
+            vec_array(py, &v)
+        } else {
+            vec_array(py, &e.one[..p])
+        };
         let a = crate::freeze_any(a).unbind();
         e.arr = Some(a.clone_ref(py));
         Ok(a)
@@ -310,14 +338,16 @@ impl Element {
         if let Ok(o) = other.cast::<Element>() {
             let g = gid_of(slf);
             if g == gid_of(o) {
-                if let (Some(a), Some(b)) = (single(slf, g), single(o, g)) {
-                    let r = per_group!(g, G, P, _D, _N, _M => {
-                        let x = G::from_params_unchecked(&arr::<P>(&a));
-                        let y = G::from_params_unchecked(&arr::<P>(&b));
-                        Some(pad(&x.compose(&y).params()))
-                    }, else None);
-                    if let Some(r) = r {
-                        return new_inline(&slf.get_type(), g, r);
+                if let (Some((a, fa)), Some((b, fb))) = (single(slf, g), single(o, g)) {
+                    if fa == fb {
+                        let r = per_group_dt!(fa, g, T, G, P, _D, _N, _M => {
+                            let x = G::from_params_unchecked(&arr::<T, P>(&a));
+                            let y = G::from_params_unchecked(&arr::<T, P>(&b));
+                            Some(pad(&x.compose(&y).params(), fa))
+                        }, else None);
+                        if let Some(r) = r {
+                            return new_inline(&slf.get_type(), g, r);
+                        }
                     }
                 }
             }
@@ -333,9 +363,9 @@ impl Element {
     ) -> PyResult<Bound<'py, PyAny>> {
         if plain(&jacobians) {
             let g = gid_of(slf);
-            if let Some(a) = single(slf, g) {
-                let r = per_group!(g, G, P, _D, _N, _M => {
-                    Some(pad(&G::from_params_unchecked(&arr::<P>(&a)).inverse().params()))
+            if let Some((a, f32)) = single(slf, g) {
+                let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
+                    Some(pad(&G::from_params_unchecked(&arr::<T, P>(&a)).inverse().params(), f32))
                 }, else None);
                 if let Some(r) = r {
                     return new_inline(&slf.get_type(), g, r);
@@ -362,9 +392,9 @@ impl Element {
         let py = slf.py();
         if plain(&jacobians) && out.is_none() {
             let g = gid_of(slf);
-            if let Some(a) = single(slf, g) {
-                let r = per_group!(g, G, P, _D, _N, _M => {
-                    Some(vec_array(py, &G::from_params_unchecked(&arr::<P>(&a)).log()))
+            if let Some((a, f32)) = single(slf, g) {
+                let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
+                    Some(vec_array(py, &G::from_params_unchecked(&arr::<T, P>(&a)).log()))
                 }, else None);
                 if let Some(r) = r {
                     return Ok(r);
@@ -386,9 +416,10 @@ impl Element {
         let py = slf.py();
         if out.is_none() {
             let g = gid_of(slf);
-            if let Some(a) = single(slf, g) {
-                let r = per_group!(g, G, P, _D, _N, M => {
-                    Some(mat_array(py, M, G::from_params_unchecked(&arr::<P>(&a)).to_matrix().as_ref()))
+            if let Some((a, f32)) = single(slf, g) {
+                let r = per_group_dt!(f32, g, T, G, P, _D, _N, M => {
+                    let m = G::from_params_unchecked(&arr::<T, P>(&a)).to_matrix();
+                    Some(mat_array(py, M, m.as_ref()))
                 }, else None);
                 if let Some(r) = r {
                     return Ok(r);
@@ -418,12 +449,16 @@ impl Element {
         let py = slf.py();
         if plain(&jacobians) && out.is_none() {
             let g = gid_of(slf);
-            if let Some(a) = single(slf, g) {
-                let r = per_group!(g, G, P, _D, N, _M => {
-                    vector(points, N).map(|p| {
-                        let y = G::from_params_unchecked(&arr::<P>(&a)).act(&arr::<N>(&p));
-                        vec_array(py, &y)
-                    })
+            if let Some((a, f32)) = single(slf, g) {
+                let r = per_group_dt!(f32, g, T, G, P, _D, N, _M => {
+                    match vector(points, N, false) {
+                        // same dtype only: mixed dtypes promote (Python path)
+                        Some((p, pf32)) if pf32 == f32 => {
+                            let x = G::from_params_unchecked(&arr::<T, P>(&a));
+                            Some(vec_array(py, &x.act(&arr::<T, N>(&p))))
+                        }
+                        _ => None,
+                    }
                 }, else None);
                 if let Some(r) = r {
                     return Ok(r);
@@ -451,15 +486,15 @@ impl Element {
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = cls.py();
         if plain(&jacobians) {
-            let g = cls
-                .getattr(pyo3::intern!(py, "_gid"))
-                .and_then(|v| v.extract::<u8>())
-                .unwrap_or(NONE);
-            let r = per_group!(g, G, _P, D, _N, _M => {
-                vector(tangent, D).map(|t| pad(&G::exp(&arr::<D>(&t)).params()))
-            }, else None);
-            if let Some(r) = r {
-                return new_inline(cls, g, r);
+            let g = class_gid(cls);
+            let dof = per_group!(g, f64, _G, _P, D, _N, _M => D, else 0);
+            if let Some((t, f32)) = vector(tangent, dof, true) {
+                let r = per_group_dt!(f32, g, T, G, _P, D, _N, _M => {
+                    Some(pad(&G::exp(&arr::<T, D>(&t)).params(), f32))
+                }, else None);
+                if let Some(r) = r {
+                    return new_inline(cls, g, r);
+                }
             }
         }
         cls.call_method1(
