@@ -20,6 +20,7 @@ use pyo3::exceptions::PyAttributeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyTuple, PyType};
 
+use crate::groups as g;
 use liekit::{LieGroup, Real, Se2, Se3, So2, So3};
 
 /// The most parameters of any group (SE3: quaternion + translation).
@@ -260,6 +261,77 @@ fn arr<T: Real, const K: usize>(x: &[f64]) -> [T; K] {
     core::array::from_fn(|i| T::from_f64(x[i]))
 }
 
+// The batch kernels of each group (index = group id), called directly for the
+// cases the one-element paths do not take, so a batch pays no Python frame.
+type K1 = for<'py> fn(Python<'py>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>;
+type K2 =
+    for<'py> fn(Python<'py>, &Bound<'py, PyAny>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>;
+type K1o = for<'py> fn(
+    Python<'py>,
+    &Bound<'py, PyAny>,
+    Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>>;
+type K2o = for<'py> fn(
+    Python<'py>,
+    &Bound<'py, PyAny>,
+    &Bound<'py, PyAny>,
+    Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>>;
+const EXP: [K1; 4] = [g::so2_exp, g::se2_exp, g::so3_exp, g::se3_exp];
+const INVERSE: [K1; 4] = [
+    g::so2_inverse,
+    g::se2_inverse,
+    g::so3_inverse,
+    g::se3_inverse,
+];
+const COMPOSE: [K2; 4] = [
+    g::so2_compose,
+    g::se2_compose,
+    g::so3_compose,
+    g::se3_compose,
+];
+const LOG: [K1o; 4] = [g::so2_log, g::se2_log, g::so3_log, g::se3_log];
+const AS_MATRIX: [K1o; 4] = [
+    g::so2_as_matrix,
+    g::se2_as_matrix,
+    g::so3_as_matrix,
+    g::se3_as_matrix,
+];
+const ACT: [K2o; 4] = [g::so2_act, g::se2_act, g::so3_act, g::se3_act];
+
+/// The result of a batch kernel, or `None` when it refused its inputs with a
+/// `TypeError` (dtype, layout): the Python path then coerces and retries.
+fn direct<'py>(
+    py: Python<'py>,
+    r: PyResult<Bound<'py, PyAny>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    match r {
+        Ok(v) => Ok(Some(v)),
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyTypeError>(py) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The parameter array of `obj` (`None` if it holds none).
+fn array_of<'py>(obj: &Bound<'py, Element>) -> Option<Bound<'py, PyAny>> {
+    obj.borrow().arr.as_ref().map(|a| a.bind(obj.py()).clone())
+}
+
+/// An element of class `t` holding the frozen array `q` (a kernel's output).
+fn new_with_array<'py>(
+    t: &Bound<'py, PyType>,
+    gid: u8,
+    q: Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let obj = new_of(t)?;
+    {
+        let mut e = obj.borrow_mut();
+        e.gid = gid;
+        e.arr = Some(q.unbind());
+    }
+    Ok(obj.into_any())
+}
+
 /// An element of class `cls` (a subclass of `Element`) holding the frozen
 /// parameter array `q`, which must satisfy the group's invariant (internal;
 /// a plain function, which is cheaper to call than a classmethod of the
@@ -350,6 +422,13 @@ impl Element {
                         }
                     }
                 }
+                if let (Some(k), Some(qa), Some(qb)) =
+                    (COMPOSE.get(g as usize), array_of(slf), array_of(o))
+                {
+                    if let Some(q) = direct(slf.py(), k(slf.py(), &qa, &qb))? {
+                        return new_with_array(&slf.get_type(), g, q);
+                    }
+                }
             }
         }
         slf.call_method1(pyo3::intern!(slf.py(), "_matmul_py"), (other,))
@@ -371,6 +450,11 @@ impl Element {
                     return new_inline(&slf.get_type(), g, r);
                 }
             }
+            if let (Some(k), Some(q)) = (INVERSE.get(g as usize), array_of(slf)) {
+                if let Some(r) = direct(slf.py(), k(slf.py(), &q))? {
+                    return new_with_array(&slf.get_type(), g, r);
+                }
+            }
         }
         let py = slf.py();
         slf.call_method1(pyo3::intern!(py, "_inverse_py"), (jac_arg(py, jacobians),))
@@ -390,13 +474,20 @@ impl Element {
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        if plain(&jacobians) && out.is_none() {
+        if plain(&jacobians) {
             let g = gid_of(slf);
-            if let Some((a, f32)) = single(slf, g) {
-                let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
-                    Some(vec_array(py, &G::from_params_unchecked(&arr::<T, P>(&a)).log()))
-                }, else None);
-                if let Some(r) = r {
+            if out.is_none() {
+                if let Some((a, f32)) = single(slf, g) {
+                    let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
+                        Some(vec_array(py, &G::from_params_unchecked(&arr::<T, P>(&a)).log()))
+                    }, else None);
+                    if let Some(r) = r {
+                        return Ok(r);
+                    }
+                }
+            }
+            if let (Some(k), Some(q)) = (LOG.get(g as usize), array_of(slf)) {
+                if let Some(r) = direct(py, k(py, &q, out.as_ref()))? {
                     return Ok(r);
                 }
             }
@@ -414,8 +505,8 @@ impl Element {
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
+        let g = gid_of(slf);
         if out.is_none() {
-            let g = gid_of(slf);
             if let Some((a, f32)) = single(slf, g) {
                 let r = per_group_dt!(f32, g, T, G, P, _D, _N, M => {
                     let m = G::from_params_unchecked(&arr::<T, P>(&a)).to_matrix();
@@ -424,6 +515,11 @@ impl Element {
                 if let Some(r) = r {
                     return Ok(r);
                 }
+            }
+        }
+        if let (Some(k), Some(q)) = (AS_MATRIX.get(g as usize), array_of(slf)) {
+            if let Some(r) = direct(py, k(py, &q, out.as_ref()))? {
+                return Ok(r);
             }
         }
         let out = out.unwrap_or_else(|| py.None().into_bound(py));
@@ -447,9 +543,10 @@ impl Element {
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        if plain(&jacobians) && out.is_none() {
+        if plain(&jacobians) {
             let g = gid_of(slf);
-            if let Some((a, f32)) = single(slf, g) {
+            let one = if out.is_none() { single(slf, g) } else { None };
+            if let Some((a, f32)) = one {
                 let r = per_group_dt!(f32, g, T, G, P, _D, N, _M => {
                     match vector(points, N, false) {
                         // same dtype only: mixed dtypes promote (Python path)
@@ -461,6 +558,11 @@ impl Element {
                     }
                 }, else None);
                 if let Some(r) = r {
+                    return Ok(r);
+                }
+            }
+            if let (Some(k), Some(q)) = (ACT.get(g as usize), array_of(slf)) {
+                if let Some(r) = direct(py, k(py, &q, points, out.as_ref()))? {
                     return Ok(r);
                 }
             }
@@ -494,6 +596,11 @@ impl Element {
                 }, else None);
                 if let Some(r) = r {
                     return new_inline(cls, g, r);
+                }
+            }
+            if let Some(k) = EXP.get(g as usize) {
+                if let Some(q) = direct(py, k(py, tangent))? {
+                    return new_with_array(cls, g, q);
                 }
             }
         }
