@@ -19,20 +19,20 @@ import tempfile
 N = 200_000
 OPS = {
     # op: (binding symbol pattern, Python statement)
-    "so3_exp": ("so3_exp", "liekit.SO3.exp(v)"),
-    "so3_log": ("so3_log", "a.log()"),
-    "so3_compose": ("so3_compose", "a @ b"),
-    "so3_inverse": ("so3_inverse", "a.inverse()"),
-    "so3_act": ("so3_act", "a.act(p)"),
-    "so3_act_1xN": ("so3_act", "a[0].act(p)"),
-    "so3_as_matrix": ("so3_as_matrix", "a.as_matrix()"),
+    "so3_exp": ("so3_exp", "K.so3_exp(v)"),
+    "so3_log": ("so3_log", "K.so3_log(a._q)"),
+    "so3_compose": ("so3_compose", "K.so3_compose(a._q, b._q)"),
+    "so3_inverse": ("so3_inverse", "K.so3_inverse(a._q)"),
+    "so3_act": ("so3_act", "K.so3_act(a._q, p)"),
+    "so3_act_1xN": ("so3_act", "K.so3_act(a._q[0], p)"),
+    "so3_as_matrix": ("so3_as_matrix", "K.so3_as_matrix(a._q)"),
     "so3_from_quat": ("so3_from_quat", "liekit.SO3.from_quat(q)"),
     "so3_from_matrix": ("so3_from_matrix", "liekit.SO3.from_matrix(m)"),
     "so3_from_euler": ("so3_from_euler", "liekit.SO3.from_euler('xyz', e)"),
     "so3_as_euler": ("so3_as_euler", "a.as_euler('xyz')"),
-    "se3_exp": ("se3_exp", "liekit.SE3.exp(t6)"),
-    "se3_log": ("se3_log", "x.log()"),
-    "se3_compose": ("se3_compose", "x @ x"),
+    "se3_exp": ("se3_exp", "K.se3_exp(t6)"),
+    "se3_log": ("se3_log", "K.se3_log(x._q)"),
+    "se3_compose": ("se3_compose", "K.se3_compose(x._q, x._q)"),
     "so3_right_jacobian": ("so3_right_jacobian", "liekit.SO3.right_jacobian(v)"),
 }
 
@@ -44,8 +44,10 @@ n = {N}
 v = rng.normal(size=(n, 3)); p = rng.normal(size=(n, 3)); e = rng.uniform(-1.5, 1.5, (n, 3))
 q = rng.normal(size=(n, 4)); q /= np.linalg.norm(q, axis=-1, keepdims=True)
 
+K = liekit._core  # the batch kernels, called directly (the group methods call them too)
+
 def wrap(cls, params):  # without calling any kernel, so only the op is counted
-    g = object.__new__(cls); params.flags.writeable = False; g._q = params; return g
+    params.flags.writeable = False; return K.wrap(cls, params)
 
 a = wrap(liekit.SO3, q.copy()); b = wrap(liekit.SO3, q[::-1].copy())
 x0, y0, z0, w0 = q.T

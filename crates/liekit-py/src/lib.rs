@@ -15,8 +15,11 @@ use numpy::{Element, PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-/// Batches at least this large run with the GIL released.
-const DETACH_MIN: usize = 512;
+/// Batches at least this large run with the GIL released. Releasing and
+/// retaking it costs ≈ 0.1 µs; below this size a kernel holds the GIL for at
+/// most ~0.1 ms (the slowest kernels, ≈ 25 ns per element), far below
+/// Python's 5 ms thread switch interval.
+const DETACH_MIN: usize = 4096;
 
 trait Float: Real + Element {}
 impl Float for f32 {}

@@ -168,21 +168,53 @@ fn task_len(n: usize) -> Option<usize> {
     Some(TASK)
 }
 
+/// Runs `f` compiled for AVX2 and FMA when the CPU has them (detected at run
+/// time on x86-64), as is otherwise.
+///
+/// The kernels' results do not change: Rust never contracts `a * b + c` into
+/// a fused multiply-add, explicit `mul_add` is correctly rounded either way,
+/// and vectorized IEEE operations round exactly as scalar ones. What changes
+/// is the instruction selection (wider registers, fewer moves).
+#[inline(always)]
+pub fn simd<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports both features (checked just above).
+            return unsafe { with_avx2_fma(f) };
+        }
+    }
+    f()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
 /// Runs `job(start, out_chunk)` over `out` split into element ranges: in
-/// parallel tasks for large batches (see [`task_len`]), else in one call.
+/// parallel tasks for large batches (see [`task_len`]), else in one call;
+/// each range through [`simd`].
 #[inline(always)]
 fn for_ranges<T: Real, const O: usize>(out: &mut [T], job: impl Fn(usize, &mut [T]) + Sync) {
     let n = out.len() / O;
     #[cfg(feature = "parallel")]
     if let Some(per) = task_len(n) {
         use rayon::prelude::*;
-        out.par_chunks_mut(O * per)
-            .enumerate()
-            .for_each(|(k, o)| job(k * per, o));
+        out.par_chunks_mut(O * per).enumerate().for_each(|(k, o)| {
+            simd(
+                #[inline(always)]
+                || job(k * per, o),
+            )
+        });
         return;
     }
     let _ = task_len;
-    job(0, out);
+    simd(
+        #[inline(always)]
+        || job(0, out),
+    );
 }
 
 // ---------------------------------------------------------------- kernels
@@ -218,64 +250,80 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     // The fast paths walk the slices with iterators (no index arithmetic or
     // bounds checks in the loop).
     if na == n && nb == n && a_shape == b_shape {
-        for_ranges::<T, O>(out, |start, o| {
-            let m = o.len() / O;
-            let ia = a[start * A..(start + m) * A].chunks_exact(A);
-            let ib = b[start * B..(start + m) * B].chunks_exact(B);
-            for ((oc, x), y) in o.chunks_exact_mut(O).zip(ia).zip(ib) {
-                oc.copy_from_slice(&f(x.try_into().unwrap(), y.try_into().unwrap()));
-            }
-        });
+        for_ranges::<T, O>(
+            out,
+            #[inline(always)]
+            |start, o| {
+                let m = o.len() / O;
+                let ia = a[start * A..(start + m) * A].chunks_exact(A);
+                let ib = b[start * B..(start + m) * B].chunks_exact(B);
+                for ((oc, x), y) in o.chunks_exact_mut(O).zip(ia).zip(ib) {
+                    oc.copy_from_slice(&f(x.try_into().unwrap(), y.try_into().unwrap()));
+                }
+            },
+        );
     } else if na == 1 && nb == n {
         let x = chunk(a, 0);
-        for_ranges::<T, O>(out, |start, o| {
-            let m = o.len() / O;
-            let ib = b[start * B..(start + m) * B].chunks_exact(B);
-            for (oc, y) in o.chunks_exact_mut(O).zip(ib) {
-                oc.copy_from_slice(&f(x, y.try_into().unwrap()));
-            }
-        });
+        for_ranges::<T, O>(
+            out,
+            #[inline(always)]
+            |start, o| {
+                let m = o.len() / O;
+                let ib = b[start * B..(start + m) * B].chunks_exact(B);
+                for (oc, y) in o.chunks_exact_mut(O).zip(ib) {
+                    oc.copy_from_slice(&f(x, y.try_into().unwrap()));
+                }
+            },
+        );
     } else if nb == 1 && na == n {
         let y = chunk(b, 0);
-        for_ranges::<T, O>(out, |start, o| {
-            let m = o.len() / O;
-            let ia = a[start * A..(start + m) * A].chunks_exact(A);
-            for (oc, x) in o.chunks_exact_mut(O).zip(ia) {
-                oc.copy_from_slice(&f(x.try_into().unwrap(), y));
-            }
-        });
+        for_ranges::<T, O>(
+            out,
+            #[inline(always)]
+            |start, o| {
+                let m = o.len() / O;
+                let ia = a[start * A..(start + m) * A].chunks_exact(A);
+                for (oc, x) in o.chunks_exact_mut(O).zip(ia) {
+                    oc.copy_from_slice(&f(x.try_into().unwrap(), y));
+                }
+            },
+        );
     } else {
         let sa = broadcast_strides(a_shape, out_shape);
         let sb = broadcast_strides(b_shape, out_shape);
-        for_ranges::<T, O>(out, |start, o| {
-            // the multi-index of `start`, and the offsets it maps to
-            let nd = out_shape.len();
-            let mut idx = vec![0usize; nd];
-            let mut rem = start;
-            for d in (0..nd).rev() {
-                idx[d] = rem % out_shape[d];
-                rem /= out_shape[d];
-            }
-            let mut ia: usize = (0..nd).map(|d| idx[d] * sa[d]).sum();
-            let mut ib: usize = (0..nd).map(|d| idx[d] * sb[d]).sum();
-            for oc in o.chunks_exact_mut(O) {
-                oc.copy_from_slice(&f(chunk(a, ia), chunk(b, ib)));
-                // advance the multi-index in C order
-                let mut d = nd;
-                while d > 0 {
-                    d -= 1;
-                    idx[d] += 1;
-                    ia += sa[d];
-                    ib += sb[d];
-                    if idx[d] < out_shape[d] {
-                        break;
-                    }
-                    ia -= sa[d] * idx[d];
-                    ib -= sb[d] * idx[d];
-                    idx[d] = 0;
+        for_ranges::<T, O>(
+            out,
+            #[inline(always)]
+            |start, o| {
+                // the multi-index of `start`, and the offsets it maps to
+                let nd = out_shape.len();
+                let mut idx = vec![0usize; nd];
+                let mut rem = start;
+                for d in (0..nd).rev() {
+                    idx[d] = rem % out_shape[d];
+                    rem /= out_shape[d];
                 }
-            }
-        });
+                let mut ia: usize = (0..nd).map(|d| idx[d] * sa[d]).sum();
+                let mut ib: usize = (0..nd).map(|d| idx[d] * sb[d]).sum();
+                for oc in o.chunks_exact_mut(O) {
+                    oc.copy_from_slice(&f(chunk(a, ia), chunk(b, ib)));
+                    // advance the multi-index in C order
+                    let mut d = nd;
+                    while d > 0 {
+                        d -= 1;
+                        idx[d] += 1;
+                        ia += sa[d];
+                        ib += sb[d];
+                        if idx[d] < out_shape[d] {
+                            break;
+                        }
+                        ia -= sa[d] * idx[d];
+                        ib -= sb[d] * idx[d];
+                        idx[d] = 0;
+                    }
+                }
+            },
+        );
     }
 }
 
@@ -287,12 +335,16 @@ pub fn map<T: Real, const A: usize, const O: usize>(
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
 ) {
     assert_eq!(inp.len() / A, out.len() / O);
-    for_ranges::<T, O>(out, |start, o| {
-        let i = &inp[start * A..start * A + o.len() / O * A];
-        for (x, oc) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)) {
-            oc.copy_from_slice(&f(x.try_into().unwrap()));
-        }
-    });
+    for_ranges::<T, O>(
+        out,
+        #[inline(always)]
+        |start, o| {
+            let i = &inp[start * A..start * A + o.len() / O * A];
+            for (x, oc) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)) {
+                oc.copy_from_slice(&f(x.try_into().unwrap()));
+            }
+        },
+    );
 }
 
 /// Like [`map`], with a flag per element: `f` returns the element's output and
@@ -336,22 +388,26 @@ pub fn try_map<T: Real, const A: usize, const O: usize>(
 ) -> Result<(), BadElement> {
     assert_eq!(inp.len() / A, out.len() / O);
     let first = std::sync::Mutex::new(None::<BadElement>);
-    for_ranges::<T, O>(out, |start, o| {
-        let i = &inp[start * A..start * A + o.len() / O * A];
-        for (k, (x, oc)) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)).enumerate() {
-            match f(x.try_into().unwrap()) {
-                Ok(v) => oc.copy_from_slice(&v),
-                Err(reason) => {
-                    let index = start + k;
-                    let mut g = first.lock().unwrap();
-                    if g.as_ref().is_none_or(|e| e.index > index) {
-                        *g = Some(BadElement { index, reason });
+    for_ranges::<T, O>(
+        out,
+        #[inline(always)]
+        |start, o| {
+            let i = &inp[start * A..start * A + o.len() / O * A];
+            for (k, (x, oc)) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)).enumerate() {
+                match f(x.try_into().unwrap()) {
+                    Ok(v) => oc.copy_from_slice(&v),
+                    Err(reason) => {
+                        let index = start + k;
+                        let mut g = first.lock().unwrap();
+                        if g.as_ref().is_none_or(|e| e.index > index) {
+                            *g = Some(BadElement { index, reason });
+                        }
+                        return;
                     }
-                    return;
                 }
             }
-        }
-    });
+        },
+    );
     match first.into_inner().unwrap() {
         None => Ok(()),
         Some(e) => Err(e),
