@@ -92,6 +92,7 @@ class LieGroup(_core.Element):
     _k_exp = _k_log = _k_compose = _k_inverse = _k_act = None
     _k_as_matrix = _k_from_matrix = _k_from_params = _k_hat = _k_vee = None
     _k_adjoint = _k_ad = _k_rjac = _k_rjac_inv = _k_ljac = _k_ljac_inv = _k_act_jac = None
+    _k_between = _k_minus = None
 
     @classmethod
     def _bind(cls, prefix: str, from_params: str = "from_params") -> None:
@@ -114,6 +115,8 @@ class LieGroup(_core.Element):
             "_k_ljac": "left_jacobian",
             "_k_ljac_inv": "left_jacobian_inv",
             "_k_act_jac": "act_jacobians",
+            "_k_between": "between",
+            "_k_minus": "minus",
         }
         for attr, name in k.items():
             setattr(cls, attr, getattr(_core, f"{prefix}_{name}"))
@@ -294,7 +297,7 @@ class LieGroup(_core.Element):
         ``J_self = −Ad(Z⁻¹)`` and ``J_other = I``.
         """
         self._check_same_group(other, "between")
-        z = self.inverse().compose(other)
+        z = wrap(type(self), call(self._k_between, self._param_name, self._q, other._q))
         if not jacobians:
             return z
         return z, -z.inverse().adjoint(), self._eye(z)
@@ -330,8 +333,8 @@ class LieGroup(_core.Element):
         """
         side = _check_side(side)
         self._check_same_group(other, "minus")
-        d = other.inverse() @ self if side == "right" else self @ other.inverse()
-        tau = d.log()
+        k, left = self._k_minus, side == "left"
+        tau = call(lambda a, b: k(a, b, left), self._param_name, self._q, other._q)
         if not jacobians:
             return tau
         if side == "right":

@@ -134,8 +134,69 @@ macro_rules! group_bindings {
         fns = [$exp:ident, $log:ident, $compose:ident, $inverse:ident, $act:ident,
                $as_matrix:ident, $from_matrix:ident, $from_params:ident, $hat:ident, $vee:ident],
         jacs = [$adjoint:ident, $ad:ident, $rjac:ident, $rjac_inv:ident, $ljac:ident,
-                $ljac_inv:ident, $act_jac:ident]
+                $ljac_inv:ident, $act_jac:ident],
+        ops = [$between:ident, $minus:ident]
     ) => {
+        /// `a⁻¹ ∘ b` (the motion from `a` to `b`), broadcast: the group's fused
+        /// `between` (SE(n): the translations are subtracted before the one
+        /// rotation).
+        #[pyfunction]
+        pub(crate) fn $between<'py>(
+            py: Python<'py>,
+            a: &Bound<'py, PyAny>,
+            b: &Bound<'py, PyAny>,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            fn go<'py, T: Float>(
+                py: Python<'py>,
+                a: &Bound<'py, PyAny>,
+                b: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
+                let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
+                binary::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
+                    $G::<T>::from_params_unchecked(p)
+                        .between(&$G::<T>::from_params_unchecked(q))
+                        .params()
+                })
+                .map(freeze)
+            }
+            by_dtype!(a, concat!($pname, "s"), go(py, a, b))
+        }
+
+        /// `a ⊖ b`, broadcast: `Log(b⁻¹ ∘ a)` (right) or `Log(a ∘ b⁻¹)` (`left`),
+        /// the group's fused `minus_right` / `minus_left`.
+        #[pyfunction]
+        #[pyo3(signature = (a, b, left=false))]
+        pub(crate) fn $minus<'py>(
+            py: Python<'py>,
+            a: &Bound<'py, PyAny>,
+            b: &Bound<'py, PyAny>,
+            left: bool,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            fn go<'py, T: Float>(
+                py: Python<'py>,
+                a: &Bound<'py, PyAny>,
+                b: &Bound<'py, PyAny>,
+                left: bool,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
+                let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
+                binary::<T, T, $P, $P, $D>(py, &x, &y, &[$D], |p, q| {
+                    let (x, y) = (
+                        $G::<T>::from_params_unchecked(p),
+                        $G::<T>::from_params_unchecked(q),
+                    );
+                    if left {
+                        x.minus_left(&y)
+                    } else {
+                        x.minus_right(&y)
+                    }
+                })
+                .map(|a| a.into_any())
+            }
+            by_dtype!(a, concat!($pname, "s"), go(py, a, b, left))
+        }
+
         /// Adjoint matrices `(..., dof, dof)` of elements.
         #[pyfunction]
         pub(crate) fn $adjoint<'py>(
@@ -462,7 +523,8 @@ group_bindings!(
         so2_left_jacobian,
         so2_left_jacobian_inv,
         so2_act_jacobians
-    ]
+    ],
+    ops = [so2_between, so2_minus]
 );
 group_bindings!(
     Se2,
@@ -493,7 +555,8 @@ group_bindings!(
         se2_left_jacobian,
         se2_left_jacobian_inv,
         se2_act_jacobians
-    ]
+    ],
+    ops = [se2_between, se2_minus]
 );
 group_bindings!(
     So3,
@@ -524,7 +587,8 @@ group_bindings!(
         so3_left_jacobian,
         so3_left_jacobian_inv,
         so3_act_jacobians
-    ]
+    ],
+    ops = [so3_between, so3_minus]
 );
 group_bindings!(
     Se3,
@@ -555,7 +619,8 @@ group_bindings!(
         se3_left_jacobian,
         se3_left_jacobian_inv,
         se3_act_jacobians
-    ]
+    ],
+    ops = [se3_between, se3_minus]
 );
 
 /// Registers every group's shared bindings.
@@ -580,7 +645,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         so2_right_jacobian_inv,
         so2_left_jacobian,
         so2_left_jacobian_inv,
-        so2_act_jacobians
+        so2_act_jacobians,
+        so2_between,
+        so2_minus
     );
     add!(
         se2_exp,
@@ -599,7 +666,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         se2_right_jacobian_inv,
         se2_left_jacobian,
         se2_left_jacobian_inv,
-        se2_act_jacobians
+        se2_act_jacobians,
+        se2_between,
+        se2_minus
     );
     add!(
         so3_exp,
@@ -618,7 +687,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         so3_right_jacobian_inv,
         so3_left_jacobian,
         so3_left_jacobian_inv,
-        so3_act_jacobians
+        so3_act_jacobians,
+        so3_between,
+        so3_minus
     );
     add!(
         se3_exp,
@@ -637,7 +708,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         se3_right_jacobian_inv,
         se3_left_jacobian,
         se3_left_jacobian_inv,
-        se3_act_jacobians
+        se3_act_jacobians,
+        se3_between,
+        se3_minus
     );
     Ok(())
 }
