@@ -379,6 +379,16 @@ def test_out_arrays_are_filled_and_returned():
     # in place: out may be the points array itself
     r.act(p, out=p)
     assert np.array_equal(p, want)
+    e = np.empty((6, 3))
+    assert r.as_euler("ZXZ", out=e) is e and np.array_equal(e, r.as_euler("ZXZ"))
+    deg, mask = r.as_euler("xyz", degrees=True, return_gimbal_lock=True, out=e)
+    assert deg is e and np.array_equal(e, r.as_euler("xyz", degrees=True)) and mask.shape == (6,)
+    q = np.empty((6, 4))
+    assert r.as_quat(out=q) is q and np.array_equal(q, r.as_quat())
+    assert np.array_equal(
+        r.as_quat(canonical=True, scalar_first=True, out=q),
+        r.as_quat(canonical=True, scalar_first=True),
+    )
 
 
 def test_bad_out_arrays_raise():
@@ -391,6 +401,11 @@ def test_bad_out_arrays_raise():
     ro.flags.writeable = False
     with pytest.raises(ValueError, match="writeable"):
         r.as_matrix(out=ro)
+    with pytest.raises(ValueError, match="out must be a writeable, C-contiguous f64"):
+        r.as_euler("xyz", out=np.empty((4, 4)))
+    for bad in [np.empty((4, 3)), np.empty((4, 4), np.float32), ro[..., :4, 0]]:
+        with pytest.raises(ValueError, match="out must be a writeable float64 array"):
+            r.as_quat(out=bad)
     # overlapping an input without being it: refused
     buf = np.ones(15)
     with pytest.raises(ValueError, match="overlap"):

@@ -260,7 +260,7 @@ class SO3(LieGroup):
 
     # ---------------------------------------------------------------- outputs
 
-    def as_quat(self, canonical: bool = False, scalar_first: bool = False) -> np.ndarray:
+    def as_quat(self, canonical: bool = False, scalar_first: bool = False, out=None) -> np.ndarray:
         """Unit quaternions, shape ``(..., 4)``.
 
         Parameters
@@ -270,7 +270,24 @@ class SO3(LieGroup):
             non-zero of ``x, y, z`` positive), as scipy does.
         scalar_first : bool
             Return ``[w, x, y, z]`` instead of ``[x, y, z, w]``.
+        out : ndarray, optional
+            A writeable array of shape ``(..., 4)`` and the element's dtype to
+            fill (plain copy, canonical sign or reordering written straight
+            into it); it is returned.
         """
+        if out is not None:
+            if (
+                not isinstance(out, np.ndarray)
+                or out.shape != self._q.shape
+                or out.dtype != self._q.dtype
+                or not out.flags.writeable
+            ):
+                raise ValueError(
+                    f"out must be a writeable {self._q.dtype} array of shape {self._q.shape}"
+                )
+            q = _core.so3_canonical(self._q) if canonical else self._q
+            np.copyto(out, q[..., _SCALAR_FIRST] if scalar_first else q)
+            return out
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
@@ -314,7 +331,7 @@ class SO3(LieGroup):
             angle = np.rad2deg(angle)
         return out[..., :3], scalar_or_array(angle)
 
-    def as_euler(self, seq: str, degrees: bool = False, return_gimbal_lock: bool = False):
+    def as_euler(self, seq: str, degrees: bool = False, return_gimbal_lock: bool = False, out=None):
         """Euler angles ``(..., 3)`` in sequence order (scipy's conventions).
 
         Ranges: first and third angle in ``[−π, π]``; the middle one in
@@ -335,9 +352,12 @@ class SO3(LieGroup):
             within 1e-7 (float64; 1.4e-3 for float32) of lock, where the split
             between the first and third angle is ill-conditioned. Without it a
             :class:`GimbalLockWarning` is issued if any element is locked.
+        out : ndarray, optional
+            A C-contiguous, writeable ``(..., 3)`` array of the element's dtype
+            to write the angles into (it is returned).
         """
         _check_seq(seq)
-        angles, mask = _core.so3_as_euler(seq, self._q)
+        angles, mask = _core.so3_as_euler(seq, self._q, out)
         if degrees:
             np.rad2deg(angles, out=angles)
         if return_gimbal_lock:

@@ -440,18 +440,21 @@ fn so3_from_euler<'py>(
     })
 }
 
-/// Euler angles `(..., 3)` and a gimbal-lock mask `(...)` of unit quaternions.
+/// Euler angles `(..., 3)` and a gimbal-lock mask `(...)` of unit quaternions;
+/// the angles written into `out` when given (see [`out_array`]).
 #[pyfunction]
+#[pyo3(signature = (seq, q, out=None))]
 fn so3_as_euler<'py>(
     py: Python<'py>,
     seq: &str,
     q: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let s = parse_seq(seq)?;
     with_float!(q, "quaternions", T => {
         let inp = Input::<T>::new(q, "quaternions", &[4])?;
         let n = inp.len();
-        let out = new_out::<T>(py, inp.batch, &[3]);
+        let out = out_array::<T>(py, out, inp.batch, &[3], &[inp.arr.as_any()])?;
         let o = out_slice(&out);
         let mut mask = vec![false; n];
         let data = inp.data();
