@@ -5,8 +5,8 @@
 //! Each is one core call of the [`LieGroup`] interface mapped over a batch.
 
 use crate::{
-    bad, binary, binary_out, check_finite, freeze, new_out, out_slice, run, unary, unary_out,
-    Dtype, Float, Input,
+    bad, binary, binary_out, binary_wide, check_finite, freeze, new_out, out_slice, run, unary,
+    unary_out, unary_wide, Dtype, Float, Input,
 };
 use liekit::batch;
 use liekit::{LieGroup, Se2, Se3, So2, So3};
@@ -42,6 +42,7 @@ impl Kernels {
         x: &Bound<'py, PyAny>,
         name: &str,
         tail: &[usize],
+        wide: bool,
         f: impl Fn(&[T; A]) -> Result<G, &'static str> + Send + Sync,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -56,9 +57,12 @@ impl Kernels {
         let out = new_out::<T>(py, inp.batch, &[P]);
         let o = out_slice(&out);
         let data = inp.data();
-        run(py, inp.len(), || {
-            batch::try_map::<T, A, P>(data, o, |m| f(m).map(|g| g.params()))
-        })
+        let g = |m: &[T; A]| f(m).map(|g| g.params());
+        if wide {
+            run(py, inp.len(), || batch::try_map_wide::<T, A, P>(data, o, g))
+        } else {
+            run(py, inp.len(), || batch::try_map::<T, A, P>(data, o, g))
+        }
         .map_err(|e| bad(name, inp.batch, e))?;
         Ok(freeze(out))
     }
@@ -117,7 +121,7 @@ macro_rules! tangent_matrix_fn {
                 let o = out_slice(&out);
                 let data = inp.data();
                 run(py, inp.len(), || {
-                    batch::map::<T, $D, $DD>(data, o, |t| $G::<T>::$method(t))
+                    batch::map_wide::<T, $D, $DD>(data, o, |t| $G::<T>::$method(t))
                 });
                 Ok(out.into_any())
             }
@@ -153,7 +157,7 @@ macro_rules! group_bindings {
             ) -> PyResult<Bound<'py, PyAny>> {
                 let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
                 let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
+                binary_wide::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
                     $G::<T>::from_params_unchecked(p)
                         .between(&$G::<T>::from_params_unchecked(q))
                         .params()
@@ -181,7 +185,7 @@ macro_rules! group_bindings {
             ) -> PyResult<Bound<'py, PyAny>> {
                 let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
                 let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary::<T, T, $P, $P, $D>(py, &x, &y, &[$D], |p, q| {
+                binary_wide::<T, T, $P, $P, $D>(py, &x, &y, &[$D], |p, q| {
                     let (x, y) = (
                         $G::<T>::from_params_unchecked(p),
                         $G::<T>::from_params_unchecked(q),
@@ -290,7 +294,7 @@ macro_rules! group_bindings {
                 x: &Bound<'py, PyAny>,
                 out: Option<&Bound<'py, PyAny>>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary_out::<T, $P, $D>(py, x, concat!($pname, "s"), &[$D], out, |p| {
+                unary_out::<T, $P, $D>(py, x, concat!($pname, "s"), &[$D], out, false, |p| {
                     $G::<T>::from_params_unchecked(p).log()
                 })
                 .map(|a| a.into_any())
@@ -312,7 +316,7 @@ macro_rules! group_bindings {
             ) -> PyResult<Bound<'py, PyAny>> {
                 let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
                 let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
+                binary_wide::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
                     $G::<T>::from_params_unchecked(p)
                         .compose(&$G::<T>::from_params_unchecked(q))
                         .params()
@@ -332,7 +336,7 @@ macro_rules! group_bindings {
                 py: Python<'py>,
                 x: &Bound<'py, PyAny>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary::<T, $P, $P>(py, x, concat!($pname, "s"), &[$P], |p| {
+                unary_wide::<T, $P, $P>(py, x, concat!($pname, "s"), &[$P], |p| {
                     $G::<T>::from_params_unchecked(p).inverse().params()
                 })
                 .map(freeze)
@@ -364,17 +368,25 @@ macro_rules! group_bindings {
                     // a huge point overflow).
                     let g0 = $G::<T>::from_params_unchecked(g.data().try_into().unwrap());
                     let m = g0.to_matrix();
-                    return binary_out::<T, T, $P, $N, $N>(py, &g, &pts, &[$N], out, |_, v| {
-                        let y = affine::<T, $N, $M>(&m, v);
-                        if y.iter().all(|c| c.is_finite()) {
-                            y
-                        } else {
-                            g0.act(v)
-                        }
-                    })
+                    return binary_out::<T, T, $P, $N, $N>(
+                        py,
+                        &g,
+                        &pts,
+                        &[$N],
+                        out,
+                        false,
+                        |_, v| {
+                            let y = affine::<T, $N, $M>(&m, v);
+                            if y.iter().all(|c| c.is_finite()) {
+                                y
+                            } else {
+                                g0.act(v)
+                            }
+                        },
+                    )
                     .map(|a| a.into_any());
                 }
-                binary_out::<T, T, $P, $N, $N>(py, &g, &pts, &[$N], out, |q, v| {
+                binary_out::<T, T, $P, $N, $N>(py, &g, &pts, &[$N], out, false, |q, v| {
                     $G::<T>::from_params_unchecked(q).act(v)
                 })
                 .map(|a| a.into_any())
@@ -395,7 +407,7 @@ macro_rules! group_bindings {
                 x: &Bound<'py, PyAny>,
                 out: Option<&Bound<'py, PyAny>>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary_out::<T, $P, $MM>(py, x, concat!($pname, "s"), &[$M, $M], out, |p| {
+                unary_out::<T, $P, $MM>(py, x, concat!($pname, "s"), &[$M, $M], out, false, |p| {
                     $G::<T>::from_params_unchecked(p).to_matrix()
                 })
                 .map(|a| a.into_any())
@@ -418,11 +430,11 @@ macro_rules! group_bindings {
                 assume_valid: bool,
             ) -> PyResult<Bound<'py, PyAny>> {
                 if assume_valid {
-                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], |m| {
+                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], true, |m| {
                         Ok($G::<T>::from_matrix_unchecked(m))
                     })
                 } else {
-                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], |m| {
+                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], true, |m| {
                         $G::<T>::from_matrix(m)
                     })
                 }
@@ -442,6 +454,7 @@ macro_rules! group_bindings {
                     x,
                     $pname,
                     &[$P],
+                    false,
                     $G::<f64>::from_params,
                 ),
                 Dtype::F32 => Kernels::construct::<$G<f32>, f32, $P, $P>(
@@ -449,6 +462,7 @@ macro_rules! group_bindings {
                     x,
                     $pname,
                     &[$P],
+                    false,
                     $G::<f32>::from_params,
                 ),
             }

@@ -174,7 +174,10 @@ fn task_len(n: usize) -> Option<usize> {
 /// The kernels' results do not change: Rust never contracts `a * b + c` into
 /// a fused multiply-add, explicit `mul_add` is correctly rounded either way,
 /// and vectorized IEEE operations round exactly as scalar ones. What changes
-/// is the instruction selection (wider registers, fewer moves).
+/// is the instruction selection (wider registers, fewer moves). It is not a
+/// gain everywhere: measured at N = 1e3, compose 5.05 → 3.48 ns, from_matrix
+/// 64 → 48, the Jacobians 47.5 → 44, but SE3 exp 59.5 → 72 and from_euler
+/// 57.7 → 62.9, so the bindings choose per kernel (the `_wide` functions).
 #[inline(always)]
 pub fn simd<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
@@ -195,26 +198,36 @@ unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
 
 /// Runs `job(start, out_chunk)` over `out` split into element ranges: in
 /// parallel tasks for large batches (see [`task_len`]), else in one call;
-/// each range through [`simd`].
+/// with `W`, each range through [`simd`].
 #[inline(always)]
-fn for_ranges<T: Real, const O: usize>(out: &mut [T], job: impl Fn(usize, &mut [T]) + Sync) {
+fn for_ranges<T: Real, const O: usize, const W: bool>(
+    out: &mut [T],
+    job: impl Fn(usize, &mut [T]) + Sync,
+) {
     let n = out.len() / O;
     #[cfg(feature = "parallel")]
     if let Some(per) = task_len(n) {
         use rayon::prelude::*;
-        out.par_chunks_mut(O * per).enumerate().for_each(|(k, o)| {
-            simd(
-                #[inline(always)]
-                || job(k * per, o),
-            )
-        });
+        out.par_chunks_mut(O * per)
+            .enumerate()
+            .for_each(|(k, o)| run_range::<T, W>(&job, k * per, o));
         return;
     }
     let _ = task_len;
-    simd(
-        #[inline(always)]
-        || job(0, out),
-    );
+    run_range::<T, W>(&job, 0, out);
+}
+
+/// `job(start, o)`, through [`simd`] with `W`.
+#[inline(always)]
+fn run_range<T, const W: bool>(job: &impl Fn(usize, &mut [T]), start: usize, o: &mut [T]) {
+    if W {
+        simd(
+            #[inline(always)]
+            || job(start, o),
+        )
+    } else {
+        job(start, o)
+    }
 }
 
 // ---------------------------------------------------------------- kernels
@@ -238,6 +251,41 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     T: Real,
     U: Copy + Sync,
 {
+    zip_broadcast_in::<T, U, A, B, O, false>(a, a_shape, b, b_shape, out, out_shape, f)
+}
+
+/// [`zip_broadcast`] with the loop compiled through [`simd`]: for the kernels
+/// measured to gain from it (`bench/NOTES.md`; others lose a little).
+#[allow(clippy::too_many_arguments)]
+pub fn zip_broadcast_wide<T, U, const A: usize, const B: usize, const O: usize>(
+    a: &[T],
+    a_shape: &[usize],
+    b: &[U],
+    b_shape: &[usize],
+    out: &mut [T],
+    out_shape: &[usize],
+    f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Sync,
+) where
+    T: Real,
+    U: Copy + Sync,
+{
+    zip_broadcast_in::<T, U, A, B, O, true>(a, a_shape, b, b_shape, out, out_shape, f)
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn zip_broadcast_in<T, U, const A: usize, const B: usize, const O: usize, const W: bool>(
+    a: &[T],
+    a_shape: &[usize],
+    b: &[U],
+    b_shape: &[usize],
+    out: &mut [T],
+    out_shape: &[usize],
+    f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Sync,
+) where
+    T: Real,
+    U: Copy + Sync,
+{
     let n: usize = out_shape.iter().product();
     let na = a.len() / A;
     let nb = b.len() / B;
@@ -250,7 +298,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     // The fast paths walk the slices with iterators (no index arithmetic or
     // bounds checks in the loop).
     if na == n && nb == n && a_shape == b_shape {
-        for_ranges::<T, O>(
+        for_ranges::<T, O, W>(
             out,
             #[inline(always)]
             |start, o| {
@@ -264,7 +312,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
         );
     } else if na == 1 && nb == n {
         let x = chunk(a, 0);
-        for_ranges::<T, O>(
+        for_ranges::<T, O, W>(
             out,
             #[inline(always)]
             |start, o| {
@@ -277,7 +325,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
         );
     } else if nb == 1 && na == n {
         let y = chunk(b, 0);
-        for_ranges::<T, O>(
+        for_ranges::<T, O, W>(
             out,
             #[inline(always)]
             |start, o| {
@@ -291,7 +339,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     } else {
         let sa = broadcast_strides(a_shape, out_shape);
         let sb = broadcast_strides(b_shape, out_shape);
-        for_ranges::<T, O>(
+        for_ranges::<T, O, W>(
             out,
             #[inline(always)]
             |start, o| {
@@ -334,8 +382,26 @@ pub fn map<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
 ) {
+    map_in::<T, A, O, false>(inp, out, f)
+}
+
+/// [`map`] through [`simd`] (see [`zip_broadcast_wide`]).
+pub fn map_wide<T: Real, const A: usize, const O: usize>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&[T; A]) -> [T; O] + Sync,
+) {
+    map_in::<T, A, O, true>(inp, out, f)
+}
+
+#[inline(always)]
+fn map_in<T: Real, const A: usize, const O: usize, const W: bool>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&[T; A]) -> [T; O] + Sync,
+) {
     assert_eq!(inp.len() / A, out.len() / O);
-    for_ranges::<T, O>(
+    for_ranges::<T, O, W>(
         out,
         #[inline(always)]
         |start, o| {
@@ -386,9 +452,27 @@ pub fn try_map<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
 ) -> Result<(), BadElement> {
+    try_map_in::<T, A, O, false>(inp, out, f)
+}
+
+/// [`try_map`] through [`simd`] (see [`zip_broadcast_wide`]).
+pub fn try_map_wide<T: Real, const A: usize, const O: usize>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
+) -> Result<(), BadElement> {
+    try_map_in::<T, A, O, true>(inp, out, f)
+}
+
+#[inline(always)]
+fn try_map_in<T: Real, const A: usize, const O: usize, const W: bool>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
+) -> Result<(), BadElement> {
     assert_eq!(inp.len() / A, out.len() / O);
     let first = std::sync::Mutex::new(None::<BadElement>);
-    for_ranges::<T, O>(
+    for_ranges::<T, O, W>(
         out,
         #[inline(always)]
         |start, o| {

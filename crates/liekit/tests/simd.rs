@@ -1,6 +1,6 @@
-//! The batch kernels run compiled for AVX2 + FMA where the CPU has them
+//! The `_wide` batch loops run compiled for AVX2 + FMA where the CPU has them
 //! (`batch::simd`); that must not change a single bit of any result. Each
-//! kernel is run through `batch::map` / `batch::zip_broadcast` and compared
+//! kernel is run through `batch::map_wide` / `batch::zip_broadcast_wide` and compared
 //! with the same function called element by element here, in code compiled
 //! for the baseline target.
 
@@ -43,18 +43,18 @@ where
     let tau2 = values(n * D, 3);
 
     let mut params = vec![0.0; n * P];
-    batch::map::<f64, D, P>(&tau, &mut params, |t| G::exp(t).params());
+    batch::map_wide::<f64, D, P>(&tau, &mut params, |t| G::exp(t).params());
     let mut other = vec![0.0; n * P];
-    batch::map::<f64, D, P>(&tau2, &mut other, |t| G::exp(t).params());
+    batch::map_wide::<f64, D, P>(&tau2, &mut other, |t| G::exp(t).params());
     let mut log = vec![0.0; n * D];
-    batch::map::<f64, P, D>(&params, &mut log, |p| G::from_params_unchecked(p).log());
+    batch::map_wide::<f64, P, D>(&params, &mut log, |p| G::from_params_unchecked(p).log());
     let mut mat = vec![0.0; n * M];
-    batch::map::<f64, P, M>(&params, &mut mat, |p| {
+    batch::map_wide::<f64, P, M>(&params, &mut mat, |p| {
         G::from_params_unchecked(p).to_matrix()
     });
     let mut comp = vec![0.0; n * P];
     let shape = [n];
-    batch::zip_broadcast::<f64, f64, P, P, P>(
+    batch::zip_broadcast_wide::<f64, f64, P, P, P>(
         &params,
         &shape,
         &other,
@@ -68,7 +68,7 @@ where
         },
     );
     let mut act = vec![0.0; n * N];
-    batch::zip_broadcast::<f64, f64, P, N, N>(
+    batch::zip_broadcast_wide::<f64, f64, P, N, N>(
         &params,
         &shape,
         &pts,
