@@ -34,7 +34,11 @@ def test_fast_paths_equal_the_batch_kernels(cls, dtype):
         np.testing.assert_array_equal(a.inverse().params, batch.inverse().params[0])
         np.testing.assert_array_equal(a.log(), batch.log()[0])
         np.testing.assert_array_equal(a.as_matrix(), batch.as_matrix()[0])
-        np.testing.assert_array_equal(a.act(pts), batch[:1].act(pts[None])[0])
+        # one element on one point: the same bits as the kernel's one-element path
+        np.testing.assert_array_equal(a.act(pts), cls.exp(tau[0]).act(pts[None])[0])
+        if dtype == np.float64:  # (a list of floats is float64)
+            np.testing.assert_array_equal(a.act(pts), a.act(pts.tolist()))
+        np.testing.assert_array_equal(a.act(pts), a.act(pts, out=np.empty_like(pts)))
         scaled = cls.from_params(batch.params[1:] * dtype(3.0)).params[0]
         np.testing.assert_array_equal(cls.from_params(b.params * dtype(3.0)).params, scaled)
 
@@ -115,3 +119,24 @@ def test_wrap_refuses_classes_that_are_not_groups():
 
     with pytest.raises(TypeError, match="not a liekit group class"):
         _core.wrap(dict, np.zeros(4))
+
+
+def test_results_follow_the_parameter_array():
+    # NumPy lets the owner of an array make it writeable again; the compiled
+    # paths must read the parameters from it, not from an earlier copy
+    x = SO3.identity()
+    x.inverse()
+    q = x.params
+    q.flags.writeable = True
+    q[:] = [0.0, 0.0, 1.0, 0.0]
+    np.testing.assert_array_equal(x.inverse().params, x._inverse_py().params)
+    np.testing.assert_array_equal(x.log(), x._log_py())
+
+
+def test_reassigned_class_is_not_computed_as_the_old_group():
+    w = SO3.exp(np.array([0.1, 0.2, 0.3]))
+    w.__class__ = SE3
+    with pytest.raises(ValueError, match="shape"):
+        w.inverse()
+    with pytest.raises(ValueError, match="shape"):
+        w.as_matrix()

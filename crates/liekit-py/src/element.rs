@@ -11,9 +11,8 @@
 //! they call the Python implementations `_*_py` of `liekit/_base.py`, so every
 //! rule of the Python layer applies unchanged.
 //!
-//! The group is read once per object from the class attribute `_gid`
-//! (0 SO2, 1 SE2, 2 SO3, 3 SE3); a class without it always takes the Python
-//! path.
+//! The group is read from the class attribute `_gid` (0 SO2, 1 SE2, 2 SO3,
+//! 3 SE3) on every call; a class without it always takes the Python path.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyAttributeError;
@@ -25,10 +24,9 @@ use liekit::{LieGroup, Real, Se2, Se3, So2, So3};
 
 /// The most parameters of any group (SE3: quaternion + translation).
 const MAXP: usize = 7;
-/// `gid` not read from the class yet.
-const UNKNOWN: u8 = u8::MAX;
-/// The class has no `_gid`: always the Python path.
-const NONE: u8 = u8::MAX - 1;
+/// No group: a class without `_gid` (always the Python path), or no inline
+/// parameters.
+const NONE: u8 = u8::MAX;
 
 /// Runs `$body` with `$G` the group of `$gid` over the scalar `$T` and
 /// `$P, $D, $N, $M` its parameter, tangent, point and matrix dimensions;
@@ -83,24 +81,30 @@ fn param_count(gid: u8) -> usize {
 /// docs of `liekit/_base.py` for the user-facing API).
 #[pyclass(subclass, module = "liekit._core", name = "Element")]
 pub(crate) struct Element {
-    gid: u8,
-    /// Inline parameters of a single element (valid when `inline`); float32
-    /// values are held exactly as float64.
+    /// Inline parameters of a single element, of group `inline_gid` (when it
+    /// is not [`NONE`]); float32 values are held exactly as float64.
     one: [f64; MAXP],
     /// The dtype of the inline parameters: float32 when `true`.
     f32: bool,
-    inline: bool,
-    /// The frozen parameter array (built from `one` on demand).
+    inline_gid: u8,
+    /// The class the group id `gid` was read from (held, so its address cannot
+    /// be reused while cached: `__class__` may be reassigned).
+    cls: Option<Py<PyType>>,
+    gid: u8,
+    /// The parameter array. Once it exists it is the only source of the
+    /// parameters (read on every call: NumPy lets its owner turn the
+    /// `WRITEABLE` flag back on, so a cached copy could go stale).
     arr: Option<Py<PyAny>>,
 }
 
 impl Element {
     fn empty() -> Self {
         Element {
-            gid: UNKNOWN,
             one: [0.0; MAXP],
             f32: false,
-            inline: false,
+            inline_gid: NONE,
+            cls: None,
+            gid: NONE,
             arr: None,
         }
     }
@@ -109,14 +113,23 @@ impl Element {
 /// One element's parameters and whether they are float32.
 type One = ([f64; MAXP], bool);
 
-/// The group id of `obj`, read from its class once and cached.
+/// The group id of `obj`'s class: cached with the class it was read from,
+/// and read again if `obj`'s class is no longer that one.
 fn gid_of(obj: &Bound<'_, Element>) -> u8 {
-    let g = obj.borrow().gid;
-    if g != UNKNOWN {
-        return g;
+    let t = obj.get_type_ptr();
+    {
+        let e = obj.borrow();
+        if let Some(c) = &e.cls {
+            if c.as_ptr().cast() == t {
+                return e.gid;
+            }
+        }
     }
-    let g = class_gid(&obj.get_type());
-    obj.borrow_mut().gid = g;
+    let cls = obj.get_type();
+    let g = class_gid(&cls);
+    let mut e = obj.borrow_mut();
+    e.cls = Some(cls.unbind());
+    e.gid = g;
     g
 }
 
@@ -159,18 +172,15 @@ fn vector(x: &Bound<'_, PyAny>, n: usize, finite: bool) -> Option<One> {
 }
 
 /// The parameters of `obj` if it is a single float64 or float32 element of
-/// group `gid` (read from its array once, then kept inline beside it: the
-/// array is read-only, so the two cannot diverge).
+/// group `gid`: from its array if it has one, else inline (if they were made
+/// for that group).
 fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<One> {
-    let mut e = obj.borrow_mut();
-    if e.inline {
-        return Some((e.one, e.f32));
+    let e = obj.borrow();
+    match &e.arr {
+        Some(a) => vector(a.bind(obj.py()), param_count(gid), false),
+        None if e.inline_gid == gid && gid != NONE => Some((e.one, e.f32)),
+        None => None,
     }
-    let (one, f32) = vector(e.arr.as_ref()?.bind(obj.py()), param_count(gid), false)?;
-    e.one = one;
-    e.f32 = f32;
-    e.inline = true;
-    Some((one, f32))
 }
 
 /// A new, empty instance of the (Python) subclass `t`, made by the base's
@@ -189,7 +199,12 @@ fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
     let obj = unsafe {
         let base = <Element as pyo3::PyTypeInfo>::type_object_raw(py);
         let slot = pyo3::ffi::PyType_GetSlot(base, pyo3::ffi::Py_tp_new);
-        let new: pyo3::ffi::newfunc = std::mem::transmute(slot);
+        let new: Option<pyo3::ffi::newfunc> = std::mem::transmute(slot);
+        let Some(new) = new else {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "liekit._core.Element has no tp_new slot",
+            ));
+        };
         let args = PyTuple::empty(py);
         Bound::from_owned_ptr_or_err(
             py,
@@ -204,10 +219,11 @@ fn new_inline<'py>(t: &Bound<'py, PyType>, gid: u8, (p, f32): One) -> PyResult<B
     let obj = new_of(t)?;
     {
         let mut e = obj.borrow_mut();
-        e.gid = gid;
+        e.inline_gid = gid;
         e.one = p;
         e.f32 = f32;
-        e.inline = true;
+        e.cls = Some(t.clone().unbind());
+        e.gid = gid;
     }
     Ok(obj.into_any())
 }
@@ -312,22 +328,20 @@ fn direct<'py>(
     }
 }
 
-/// The parameter array of `obj` (`None` if it holds none).
+/// The parameter array of `obj` (built from inline parameters if needed;
+/// `None` if it holds none).
 fn array_of<'py>(obj: &Bound<'py, Element>) -> Option<Bound<'py, PyAny>> {
-    obj.borrow().arr.as_ref().map(|a| a.bind(obj.py()).clone())
+    Element::get_q(obj).ok().map(|a| a.into_bound(obj.py()))
 }
 
 /// An element of class `t` holding the frozen array `q` (a kernel's output).
 fn new_with_array<'py>(
     t: &Bound<'py, PyType>,
-    gid: u8,
     q: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let obj = new_of(t)?;
     {
-        let mut e = obj.borrow_mut();
-        e.gid = gid;
-        e.arr = Some(q.unbind());
+        obj.borrow_mut().arr = Some(q.unbind());
     }
     Ok(obj.into_any())
 }
@@ -374,31 +388,37 @@ impl Element {
     #[getter(_q)]
     fn get_q(slf: &Bound<'_, Self>) -> PyResult<Py<PyAny>> {
         let py = slf.py();
-        let mut e = slf.borrow_mut();
-        if let Some(a) = &e.arr {
-            return Ok(a.clone_ref(py));
-        }
-        if !e.inline {
+        let (one, f32, gid) = {
+            let e = slf.borrow();
+            if let Some(a) = &e.arr {
+                return Ok(a.clone_ref(py));
+            }
+            (e.one, e.f32, e.inline_gid)
+        };
+        if gid == NONE {
             return Err(PyAttributeError::new_err(
                 "this element holds no parameters (build it with a constructor such as from_params)",
             ));
         }
-        let p = param_count(e.gid);
-        let a = if e.f32 {
-            let v: Vec<f32> = e.one[..p].iter().map(|&x| x as f32).collect();
+        // built once (with no borrow held), then the only source of the parameters
+        let p = param_count(gid);
+        let a = if f32 {
+            let v: Vec<f32> = one[..p].iter().map(|&x| x as f32).collect();
             vec_array(py, &v)
         } else {
-            vec_array(py, &e.one[..p])
+            vec_array(py, &one[..p])
         };
         let a = crate::freeze_any(a).unbind();
+        let mut e = slf.borrow_mut();
         e.arr = Some(a.clone_ref(py));
+        e.inline_gid = NONE;
         Ok(a)
     }
 
     #[setter(_q)]
     fn set_q(&mut self, v: Py<PyAny>) {
         self.arr = Some(v);
-        self.inline = false;
+        self.inline_gid = NONE;
     }
 
     /// Group product `self ∘ other` (`other` applied first), broadcast over
@@ -426,7 +446,7 @@ impl Element {
                     (COMPOSE.get(g as usize), array_of(slf), array_of(o))
                 {
                     if let Some(q) = direct(slf.py(), k(slf.py(), &qa, &qb))? {
-                        return new_with_array(&slf.get_type(), g, q);
+                        return new_with_array(&slf.get_type(), q);
                     }
                 }
             }
@@ -452,7 +472,7 @@ impl Element {
             }
             if let (Some(k), Some(q)) = (INVERSE.get(g as usize), array_of(slf)) {
                 if let Some(r) = direct(slf.py(), k(slf.py(), &q))? {
-                    return new_with_array(&slf.get_type(), g, r);
+                    return new_with_array(&slf.get_type(), r);
                 }
             }
         }
@@ -547,12 +567,14 @@ impl Element {
             let g = gid_of(slf);
             let one = if out.is_none() { single(slf, g) } else { None };
             if let Some((a, f32)) = one {
-                let r = per_group_dt!(f32, g, T, G, P, _D, N, _M => {
+                let r = per_group_dt!(f32, g, T, G, P, _D, N, M => {
                     match vector(points, N, false) {
                         // same dtype only: mixed dtypes promote (Python path)
                         Some((p, pf32)) if pf32 == f32 => {
+                            // as the kernel's one-element path: through the matrix
                             let x = G::from_params_unchecked(&arr::<T, P>(&a));
-                            Some(vec_array(py, &x.act(&arr::<T, N>(&p))))
+                            let m = x.to_matrix();
+                            Some(vec_array(py, &g::act_one::<_, T, N, M>(&x, m.as_ref(), &arr::<T, N>(&p))))
                         }
                         _ => None,
                     }
@@ -600,7 +622,7 @@ impl Element {
             }
             if let Some(k) = EXP.get(g as usize) {
                 if let Some(q) = direct(py, k(py, tangent))? {
-                    return new_with_array(cls, g, q);
+                    return new_with_array(cls, q);
                 }
             }
         }

@@ -88,6 +88,26 @@ fn affine<T: liekit::Real, const N: usize, const M: usize>(m: &[T], v: &[T; N]) 
     y
 }
 
+/// The action of one element `g` (with matrix `m`) on `v`, as every
+/// one-element path computes it: [`affine`], falling back to `act` (which
+/// rescales) should a huge point overflow.
+#[inline(always)]
+pub(crate) fn act_one<G, T: liekit::Real, const N: usize, const M: usize>(
+    g: &G,
+    m: &[T],
+    v: &[T; N],
+) -> [T; N]
+where
+    G: LieGroup<Scalar = T, Point = [T; N]>,
+{
+    let y = affine::<T, N, M>(m, v);
+    if y.iter().all(|c| c.is_finite()) {
+        y
+    } else {
+        g.act(v)
+    }
+}
+
 fn dtype(x: &Bound<'_, PyAny>, name: &str) -> PyResult<Dtype> {
     crate::dtype_of(x, name)
 }
@@ -375,14 +395,7 @@ macro_rules! group_bindings {
                         &[$N],
                         out,
                         false,
-                        |_, v| {
-                            let y = affine::<T, $N, $M>(&m, v);
-                            if y.iter().all(|c| c.is_finite()) {
-                                y
-                            } else {
-                                g0.act(v)
-                            }
-                        },
+                        |_, v| act_one::<_, T, $N, $M>(&g0, m.as_ref(), v),
                     )
                     .map(|a| a.into_any());
                 }
