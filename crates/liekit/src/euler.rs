@@ -32,7 +32,6 @@
 
 use crate::quat::{self, Quat};
 use crate::real::Real;
-use crate::so3::elemental;
 use core::fmt;
 
 /// A parsed Euler sequence.
@@ -153,48 +152,23 @@ impl EulerSeq {
 /// Each component of the product of three elemental quaternions is the sum of
 /// exactly two of the eight triple products of their sines and cosines (one
 /// factor's scalar or vector part each; e.g. `w = c₀c₁c₂ ± s₀s₁s₂`). They are
-/// summed without intermediate rounding: in `f64` by error-free transformations
-/// (Dekker's two-product, Knuth's two-sum), in `f32` by working in `f64`, so the
-/// result is rounded once per component. That leaves the rounding of the three
+/// summed without intermediate rounding by error-free transformations (Dekker's
+/// two-product or an FMA, Knuth's two-sum) in `f64`, for `f32` too (whose
+/// result is that `f64` quaternion rounded once: 60 vs 79 ns per element for
+/// the plainer `f64` product, measured), so each component is rounded once. That leaves the rounding of the three
 /// half-angle sines and cosines: measured over 4·10⁵ random angles, the
 /// rotation error drops from 2.3 to 1.25 eps (`f64`) and from 2.6 to 0.8 eps
 /// (`f32`), which keeps `from_euler(as_euler(q))` within 4 eps of `q`.
 #[inline]
 pub fn to_quat<T: Real>(seq: &EulerSeq, angles: &[T; 3]) -> Quat<T> {
-    if T::EPSILON.to_f64() > 1e-10 {
-        // f32 (or any type narrower than f64): compute in f64, round once
-        let a = [angles[0].to_f64(), angles[1].to_f64(), angles[2].to_f64()];
-        let q = to_quat_plain(seq, &a);
-        return [
-            T::from_f64(q[0]),
-            T::from_f64(q[1]),
-            T::from_f64(q[2]),
-            T::from_f64(q[3]),
-        ];
-    }
     let a = [angles[0].to_f64(), angles[1].to_f64(), angles[2].to_f64()];
     let q = to_quat_f64(seq, &a);
-    // T is f64 here: the conversions are exact
     [
         T::from_f64(q[0]),
         T::from_f64(q[1]),
         T::from_f64(q[2]),
         T::from_f64(q[3]),
     ]
-}
-
-/// The product of the three elemental quaternions, in the factor order of the
-/// sequence (rounded products; used in `f64` for `f32` results).
-#[inline(always)]
-fn to_quat_plain<T: Real>(seq: &EulerSeq, angles: &[T; 3]) -> Quat<T> {
-    let q0 = elemental(seq.axes[0], angles[0]);
-    let q1 = elemental(seq.axes[1], angles[1]);
-    let q2 = elemental(seq.axes[2], angles[2]);
-    if seq.extrinsic {
-        quat::mul(&quat::mul(&q2, &q1), &q0)
-    } else {
-        quat::mul(&quat::mul(&q0, &q1), &q2)
-    }
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
