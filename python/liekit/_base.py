@@ -138,7 +138,7 @@ class LieGroup(_core.Element):
     def from_params(cls, params):
         """Elements from stored parameters ``(..., param_dim)``; the rotation part
         is normalized (any finite non-zero scale); NaN/inf or zero-norm raise."""
-        r = cls._from_params_one(params)
+        r = _core.from_params_one(cls, params)
         if r is not None:
             return r
         return wrap(cls, call(cls._k_from_params, cls._param_name, params))

@@ -103,7 +103,7 @@ class SO3(LieGroup):
             the index of the first bad quaternion.
         """
         if not scalar_first:
-            r = cls._from_params_one(quat)
+            r = _core.from_params_one(cls, quat)
             if r is not None:
                 return r
         else:

@@ -357,31 +357,32 @@ pub(crate) fn wrap<'py>(cls: &Bound<'py, PyType>, q: Py<PyAny>) -> PyResult<Boun
     Ok(obj.into_any())
 }
 
+/// `from_params` of class `cls` for one element given as a 1-D float64 or
+/// float32 array of the parameter count with finite entries and a rotation
+/// part of non-zero norm; `None` for anything else (the caller then takes the
+/// general path, which also raises the errors). A plain function, like
+/// [`wrap`].
+#[pyfunction]
+pub(crate) fn from_params_one<'py>(
+    cls: &Bound<'py, PyType>,
+    x: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let g = class_gid(cls);
+    let Some((p, f32)) = vector(x, param_count(g), true) else {
+        return Ok(None);
+    };
+    let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
+        G::from_params(&arr::<T, P>(&p)).ok().map(|e| pad(&e.params(), f32))
+    }, else None);
+    r.map(|r| new_inline(cls, g, r)).transpose()
+}
+
 #[pymethods]
 impl Element {
     #[new]
     #[pyo3(signature = (*_args, **_kwargs))]
     fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyAny>>) -> Self {
         Element::empty()
-    }
-
-    /// `from_params` of one element given as a 1-D float64 or float32 array
-    /// of the parameter count with finite entries and a rotation part of
-    /// non-zero norm; `None` for anything else (the caller then takes the
-    /// general path, which also raises the errors).
-    #[classmethod]
-    fn _from_params_one<'py>(
-        cls: &Bound<'py, PyType>,
-        x: &Bound<'py, PyAny>,
-    ) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let g = class_gid(cls);
-        let Some((p, f32)) = vector(x, param_count(g), true) else {
-            return Ok(None);
-        };
-        let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
-            G::from_params(&arr::<T, P>(&p)).ok().map(|e| pad(&e.params(), f32))
-        }, else None);
-        r.map(|r| new_inline(cls, g, r)).transpose()
     }
 
     /// The frozen parameter array (internal; the public view is `params`).

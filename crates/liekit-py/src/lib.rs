@@ -548,6 +548,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(so3_from_euler, m)?)?;
     m.add_class::<element::Element>()?;
     m.add_function(wrap_pyfunction!(element::wrap, m)?)?;
+    m.add_function(wrap_pyfunction!(element::from_params_one, m)?)?;
     m.add_function(wrap_pyfunction!(so3_as_euler, m)?)?;
     groups::register(m)?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;
