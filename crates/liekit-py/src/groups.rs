@@ -10,6 +10,7 @@ use crate::{
 };
 use liekit::batch;
 use liekit::{LieGroup, Se2, Se3, So2, So3};
+use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 
 /// Generic kernels over a group `G` with `P` params, `D` tangent coordinates,
@@ -34,6 +35,20 @@ impl Kernels {
             batch::map::<T, D, P>(data, o, |t| G::exp(t).params())
         });
         Ok(freeze(out))
+    }
+
+    /// `f(a[i], b[i])` over two broadcast batches of parameters (`P` each),
+    /// `O` outputs per element, in the wide loop: compose, between, minus.
+    pub(crate) fn pair<'py, T: Float, const P: usize, const O: usize>(
+        py: Python<'py>,
+        a: &Bound<'py, PyAny>,
+        b: &Bound<'py, PyAny>,
+        name: &str,
+        f: impl Fn(&[T; P], &[T; P]) -> [T; O] + Send + Sync,
+    ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+        let x = Input::<T>::new(a, name, &[P])?;
+        let y = Input::<T>::new(b, name, &[P])?;
+        binary_wide::<T, T, P, P, O>(py, &x, &y, &[O], f)
     }
 
     /// `from_params` (normalizing) or `from_matrix` (validating, projecting).
@@ -175,9 +190,7 @@ macro_rules! group_bindings {
                 a: &Bound<'py, PyAny>,
                 b: &Bound<'py, PyAny>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
-                let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary_wide::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
+                Kernels::pair::<T, $P, $P>(py, a, b, concat!($pname, "s"), |p, q| {
                     $G::<T>::from_params_unchecked(p)
                         .between(&$G::<T>::from_params_unchecked(q))
                         .params()
@@ -203,9 +216,7 @@ macro_rules! group_bindings {
                 b: &Bound<'py, PyAny>,
                 left: bool,
             ) -> PyResult<Bound<'py, PyAny>> {
-                let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
-                let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary_wide::<T, T, $P, $P, $D>(py, &x, &y, &[$D], |p, q| {
+                Kernels::pair::<T, $P, $D>(py, a, b, concat!($pname, "s"), |p, q| {
                     let (x, y) = (
                         $G::<T>::from_params_unchecked(p),
                         $G::<T>::from_params_unchecked(q),
@@ -334,9 +345,7 @@ macro_rules! group_bindings {
                 a: &Bound<'py, PyAny>,
                 b: &Bound<'py, PyAny>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                let x = Input::<T>::new(a, concat!($pname, "s"), &[$P])?;
-                let y = Input::<T>::new(b, concat!($pname, "s"), &[$P])?;
-                binary_wide::<T, T, $P, $P, $P>(py, &x, &y, &[$P], |p, q| {
+                Kernels::pair::<T, $P, $P>(py, a, b, concat!($pname, "s"), |p, q| {
                     $G::<T>::from_params_unchecked(p)
                         .compose(&$G::<T>::from_params_unchecked(q))
                         .params()
