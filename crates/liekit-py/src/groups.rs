@@ -5,8 +5,8 @@
 //! Each is one core call of the [`LieGroup`] interface mapped over a batch.
 
 use crate::{
-    bad, binary, binary_out, binary_wide, check_finite, freeze, new_out, out_slice, run, unary,
-    unary_out, unary_wide, Dtype, Float, Input,
+    bad, binary, binary_out, check_finite, freeze, new_out, out_slice, run, unary, unary_out,
+    Dtype, Float, Input,
 };
 use liekit::batch;
 use liekit::{LieGroup, Se2, Se3, So2, So3};
@@ -48,16 +48,15 @@ impl Kernels {
     ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
         let x = Input::<T>::new(a, name, &[P])?;
         let y = Input::<T>::new(b, name, &[P])?;
-        binary_wide::<T, T, P, P, O>(py, &x, &y, &[O], f)
+        binary_out::<T, T, P, P, O, true>(py, &x, &y, &[O], None, f)
     }
 
     /// `from_params` (normalizing) or `from_matrix` (validating, projecting).
-    pub(crate) fn construct<'py, G, T: Float, const A: usize, const P: usize>(
+    pub(crate) fn construct<'py, G, T: Float, const A: usize, const P: usize, const W: bool>(
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         name: &str,
         tail: &[usize],
-        wide: bool,
         f: impl Fn(&[T; A]) -> Result<G, &'static str> + Send + Sync,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -72,12 +71,9 @@ impl Kernels {
         let out = new_out::<T>(py, inp.batch, &[P]);
         let o = out_slice(&out);
         let data = inp.data();
-        let g = |m: &[T; A]| f(m).map(|g| g.params());
-        if wide {
-            run(py, inp.len(), || batch::try_map_wide::<T, A, P>(data, o, g))
-        } else {
-            run(py, inp.len(), || batch::try_map::<T, A, P>(data, o, g))
-        }
+        run(py, inp.len(), || {
+            batch::try_map_with::<T, A, P, W>(data, o, |m| f(m).map(|g| g.params()))
+        })
         .map_err(|e| bad(name, inp.batch, e))?;
         Ok(freeze(out))
     }
@@ -325,7 +321,7 @@ macro_rules! group_bindings {
                 x: &Bound<'py, PyAny>,
                 out: Option<&Bound<'py, PyAny>>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary_out::<T, $P, $D>(py, x, concat!($pname, "s"), &[$D], out, false, |p| {
+                unary_out::<T, $P, $D, false>(py, x, concat!($pname, "s"), &[$D], out, |p| {
                     $G::<T>::from_params_unchecked(p).log()
                 })
                 .map(|a| a.into_any())
@@ -365,7 +361,7 @@ macro_rules! group_bindings {
                 py: Python<'py>,
                 x: &Bound<'py, PyAny>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary_wide::<T, $P, $P>(py, x, concat!($pname, "s"), &[$P], |p| {
+                unary_out::<T, $P, $P, true>(py, x, concat!($pname, "s"), &[$P], None, |p| {
                     $G::<T>::from_params_unchecked(p).inverse().params()
                 })
                 .map(freeze)
@@ -397,18 +393,17 @@ macro_rules! group_bindings {
                     // a huge point overflow).
                     let g0 = $G::<T>::from_params_unchecked(g.data().try_into().unwrap());
                     let m = g0.to_matrix();
-                    return binary_out::<T, T, $P, $N, $N>(
+                    return binary_out::<T, T, $P, $N, $N, false>(
                         py,
                         &g,
                         &pts,
                         &[$N],
                         out,
-                        false,
                         |_, v| act_one::<_, T, $N, $M>(&g0, m.as_ref(), v),
                     )
                     .map(|a| a.into_any());
                 }
-                binary_out::<T, T, $P, $N, $N>(py, &g, &pts, &[$N], out, false, |q, v| {
+                binary_out::<T, T, $P, $N, $N, false>(py, &g, &pts, &[$N], out, |q, v| {
                     $G::<T>::from_params_unchecked(q).act(v)
                 })
                 .map(|a| a.into_any())
@@ -429,7 +424,7 @@ macro_rules! group_bindings {
                 x: &Bound<'py, PyAny>,
                 out: Option<&Bound<'py, PyAny>>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                unary_out::<T, $P, $MM>(py, x, concat!($pname, "s"), &[$M, $M], out, false, |p| {
+                unary_out::<T, $P, $MM, false>(py, x, concat!($pname, "s"), &[$M, $M], out, |p| {
                     $G::<T>::from_params_unchecked(p).to_matrix()
                 })
                 .map(|a| a.into_any())
@@ -452,11 +447,11 @@ macro_rules! group_bindings {
                 assume_valid: bool,
             ) -> PyResult<Bound<'py, PyAny>> {
                 if assume_valid {
-                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], true, |m| {
+                    Kernels::construct::<$G<T>, T, $MM, $P, true>(py, m, "matrix", &[$M, $M], |m| {
                         Ok($G::<T>::from_matrix_unchecked(m))
                     })
                 } else {
-                    Kernels::construct::<$G<T>, T, $MM, $P>(py, m, "matrix", &[$M, $M], true, |m| {
+                    Kernels::construct::<$G<T>, T, $MM, $P, true>(py, m, "matrix", &[$M, $M], |m| {
                         $G::<T>::from_matrix(m)
                     })
                 }
@@ -471,20 +466,18 @@ macro_rules! group_bindings {
             x: &Bound<'py, PyAny>,
         ) -> PyResult<Bound<'py, PyAny>> {
             match dtype(x, concat!($pname, "s"))? {
-                Dtype::F64 => Kernels::construct::<$G<f64>, f64, $P, $P>(
+                Dtype::F64 => Kernels::construct::<$G<f64>, f64, $P, $P, false>(
                     py,
                     x,
                     $pname,
                     &[$P],
-                    false,
                     $G::<f64>::from_params,
                 ),
-                Dtype::F32 => Kernels::construct::<$G<f32>, f32, $P, $P>(
+                Dtype::F32 => Kernels::construct::<$G<f32>, f32, $P, $P, false>(
                     py,
                     x,
                     $pname,
                     &[$P],
-                    false,
                     $G::<f32>::from_params,
                 ),
             }

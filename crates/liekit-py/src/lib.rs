@@ -221,41 +221,25 @@ fn unary<'py, T: Float, const A: usize, const O: usize>(
     out_tail: &[usize],
     f: impl Fn(&[T; A]) -> [T; O] + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    unary_out(py, x, name, out_tail, None, false, f)
+    unary_out::<T, A, O, false>(py, x, name, out_tail, None, f)
 }
 
-/// [`unary`] with the loop compiled for AVX2 + FMA where available (see
-/// `batch::simd`), for the kernels measured to gain from it.
-fn unary_wide<'py, T: Float, const A: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Bound<'py, PyAny>,
-    name: &str,
-    out_tail: &[usize],
-    f: impl Fn(&[T; A]) -> [T; O] + Sync + Send,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    unary_out(py, x, name, out_tail, None, true, f)
-}
-
-/// [`unary`] writing into `out` when given (see [`out_array`]); `wide`: the
-/// loop through `batch::map_wide`.
-fn unary_out<'py, T: Float, const A: usize, const O: usize>(
+/// [`unary`] writing into `out` when given (see [`out_array`]); `W`: the
+/// loop compiled for AVX2 + FMA where available (`batch::map_wide`), for the
+/// kernels measured to gain from it.
+fn unary_out<'py, T: Float, const A: usize, const O: usize, const W: bool>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
     name: &str,
     out_tail: &[usize],
     out: Option<&Bound<'py, PyAny>>,
-    wide: bool,
     f: impl Fn(&[T; A]) -> [T; O] + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let inp = Input::<T>::new(x, name, &[A])?;
     let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
     let o = out_slice(&out);
     let data = inp.data();
-    if wide {
-        run(py, inp.len(), || batch::map_wide(data, o, f));
-    } else {
-        run(py, inp.len(), || batch::map(data, o, f));
-    }
+    run(py, inp.len(), || batch::map_with::<T, A, O, W>(data, o, f));
     Ok(out)
 }
 
@@ -318,7 +302,7 @@ fn so3_magnitude<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    with_float!(q, "quaternions", T => unary_out::<T, 4, 1>(py, q, "quaternions", &[], out, false, |q| [so3::magnitude(q)]).map(|a| a.into_any()))
+    with_float!(q, "quaternions", T => unary_out::<T, 4, 1, false>(py, q, "quaternions", &[], out, |q| [so3::magnitude(q)]).map(|a| a.into_any()))
 }
 
 /// `[axis, angle]` `(..., 4)` of unit quaternions `(..., 4)`, angle in `[0, π]`.
@@ -398,29 +382,25 @@ fn binary<'py, T: Float, U: Float, const A: usize, const B: usize, const O: usiz
     tail: &[usize],
     f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Send + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    binary_out(py, x, y, tail, None, false, f)
+    binary_out::<T, U, A, B, O, false>(py, x, y, tail, None, f)
 }
 
-/// [`binary`] with the loop through `batch::zip_broadcast_wide` (see [`unary_wide`]).
-fn binary_wide<'py, T: Float, U: Float, const A: usize, const B: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Input<'_, 'py, T>,
-    y: &Input<'_, 'py, U>,
-    tail: &[usize],
-    f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Send + Sync,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    binary_out(py, x, y, tail, None, true, f)
-}
-
-/// [`binary`] writing into `out` when given (see [`out_array`]); `wide`: the
-/// loop through `batch::zip_broadcast_wide`.
-fn binary_out<'py, T: Float, U: Float, const A: usize, const B: usize, const O: usize>(
+/// [`binary`] writing into `out` when given (see [`out_array`]); `W` as in
+/// [`unary_out`] (`batch::zip_broadcast_wide`).
+fn binary_out<
+    'py,
+    T: Float,
+    U: Float,
+    const A: usize,
+    const B: usize,
+    const O: usize,
+    const W: bool,
+>(
     py: Python<'py>,
     x: &Input<'_, 'py, T>,
     y: &Input<'_, 'py, U>,
     tail: &[usize],
     out: Option<&Bound<'py, PyAny>>,
-    wide: bool,
     f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Send + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let shape = if x.batch == y.batch {
@@ -433,13 +413,9 @@ fn binary_out<'py, T: Float, U: Float, const A: usize, const B: usize, const O: 
     let (a, b) = (x.data(), y.data());
     let (sa, sb) = (x.batch, y.batch);
     let n: usize = shape.iter().product();
-    if wide {
-        run(py, n, || {
-            batch::zip_broadcast_wide(a, sa, b, sb, o, &shape, f)
-        });
-    } else {
-        run(py, n, || batch::zip_broadcast(a, sa, b, sb, o, &shape, f));
-    }
+    run(py, n, || {
+        batch::zip_broadcast_with::<T, U, A, B, O, W>(a, sa, b, sb, o, &shape, f)
+    });
     Ok(out)
 }
 

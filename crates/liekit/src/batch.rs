@@ -251,7 +251,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     T: Real,
     U: Copy + Sync,
 {
-    zip_broadcast_in::<T, U, A, B, O, false>(a, a_shape, b, b_shape, out, out_shape, f)
+    zip_broadcast_with::<T, U, A, B, O, false>(a, a_shape, b, b_shape, out, out_shape, f)
 }
 
 /// [`zip_broadcast`] with the loop compiled through [`simd`]: for the kernels
@@ -269,12 +269,14 @@ pub fn zip_broadcast_wide<T, U, const A: usize, const B: usize, const O: usize>(
     T: Real,
     U: Copy + Sync,
 {
-    zip_broadcast_in::<T, U, A, B, O, true>(a, a_shape, b, b_shape, out, out_shape, f)
+    zip_broadcast_with::<T, U, A, B, O, true>(a, a_shape, b, b_shape, out, out_shape, f)
 }
 
+/// [`zip_broadcast`] (`W = false`) or [`zip_broadcast_wide`] (`W = true`),
+/// chosen at compile time by the caller.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn zip_broadcast_in<T, U, const A: usize, const B: usize, const O: usize, const W: bool>(
+pub fn zip_broadcast_with<T, U, const A: usize, const B: usize, const O: usize, const W: bool>(
     a: &[T],
     a_shape: &[usize],
     b: &[U],
@@ -382,7 +384,7 @@ pub fn map<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
 ) {
-    map_in::<T, A, O, false>(inp, out, f)
+    map_with::<T, A, O, false>(inp, out, f)
 }
 
 /// [`map`] through [`simd`] (see [`zip_broadcast_wide`]).
@@ -391,11 +393,12 @@ pub fn map_wide<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
 ) {
-    map_in::<T, A, O, true>(inp, out, f)
+    map_with::<T, A, O, true>(inp, out, f)
 }
 
+/// [`map`] (`W = false`) or [`map_wide`] (`W = true`).
 #[inline(always)]
-fn map_in<T: Real, const A: usize, const O: usize, const W: bool>(
+pub fn map_with<T: Real, const A: usize, const O: usize, const W: bool>(
     inp: &[T],
     out: &mut [T],
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
@@ -452,7 +455,7 @@ pub fn try_map<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
 ) -> Result<(), BadElement> {
-    try_map_in::<T, A, O, false>(inp, out, f)
+    try_map_with::<T, A, O, false>(inp, out, f)
 }
 
 /// [`try_map`] through [`simd`] (see [`zip_broadcast_wide`]).
@@ -461,11 +464,12 @@ pub fn try_map_wide<T: Real, const A: usize, const O: usize>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
 ) -> Result<(), BadElement> {
-    try_map_in::<T, A, O, true>(inp, out, f)
+    try_map_with::<T, A, O, true>(inp, out, f)
 }
 
+/// [`try_map`] (`W = false`) or [`try_map_wide`] (`W = true`).
 #[inline(always)]
-fn try_map_in<T: Real, const A: usize, const O: usize, const W: bool>(
+pub fn try_map_with<T: Real, const A: usize, const O: usize, const W: bool>(
     inp: &[T],
     out: &mut [T],
     f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
