@@ -161,22 +161,13 @@ macro_rules! tangent_matrix_fn {
     };
 }
 
-macro_rules! group_bindings {
-    (
-        $G:ident, params = $P:literal, dof = $D:literal, point = $N:literal,
-        matrix = [$M:literal, $MM:literal], jac = [$DD:literal, $AW:literal],
-        pname = $pname:literal, tname = $tname:literal,
-        fns = [$exp:ident, $log:ident, $compose:ident, $inverse:ident, $act:ident,
-               $as_matrix:ident, $from_matrix:ident, $from_params:ident, $hat:ident, $vee:ident],
-        jacs = [$adjoint:ident, $ad:ident, $rjac:ident, $rjac_inv:ident, $ljac:ident,
-                $ljac_inv:ident, $act_jac:ident],
-        ops = [$between:ident, $minus:ident]
-    ) => {
-        /// `a⁻¹ ∘ b` (the motion from `a` to `b`), broadcast: the group's fused
-        /// `between` (SE(n): the translations are subtracted before the one
-        /// rotation).
+/// A binding `$name(a, b)` returning the parameters of `a.$method(b)` over two
+/// broadcast batches of parameters (compose, between).
+macro_rules! params_pair_fn {
+    ($name:ident, $G:ident, $P:literal, $pname:literal, $method:ident, $doc:literal) => {
+        #[doc = $doc]
         #[pyfunction]
-        pub(crate) fn $between<'py>(
+        pub(crate) fn $name<'py>(
             py: Python<'py>,
             a: &Bound<'py, PyAny>,
             b: &Bound<'py, PyAny>,
@@ -188,13 +179,36 @@ macro_rules! group_bindings {
             ) -> PyResult<Bound<'py, PyAny>> {
                 Kernels::pair::<T, $P, $P>(py, a, b, concat!($pname, "s"), |p, q| {
                     $G::<T>::from_params_unchecked(p)
-                        .between(&$G::<T>::from_params_unchecked(q))
+                        .$method(&$G::<T>::from_params_unchecked(q))
                         .params()
                 })
                 .map(freeze)
             }
             by_dtype!(a, concat!($pname, "s"), go(py, a, b))
         }
+    };
+}
+
+macro_rules! group_bindings {
+    (
+        $G:ident, params = $P:literal, dof = $D:literal, point = $N:literal,
+        matrix = [$M:literal, $MM:literal], jac = [$DD:literal, $AW:literal],
+        pname = $pname:literal, tname = $tname:literal,
+        fns = [$exp:ident, $log:ident, $compose:ident, $inverse:ident, $act:ident,
+               $as_matrix:ident, $from_matrix:ident, $from_params:ident, $hat:ident, $vee:ident],
+        jacs = [$adjoint:ident, $ad:ident, $rjac:ident, $rjac_inv:ident, $ljac:ident,
+                $ljac_inv:ident, $act_jac:ident],
+        ops = [$between:ident, $minus:ident]
+    ) => {
+        params_pair_fn!(
+            $between,
+            $G,
+            $P,
+            $pname,
+            between,
+            "`a⁻¹ ∘ b` (the motion from `a` to `b`), broadcast: the group's fused \
+             `between` (SE(n): the translations are subtracted before the one rotation)."
+        );
 
         /// `a ⊖ b`, broadcast: `Log(b⁻¹ ∘ a)` (right) or `Log(a ∘ b⁻¹)` (`left`),
         /// the group's fused `minus_right` / `minus_left`.
@@ -329,27 +343,14 @@ macro_rules! group_bindings {
             by_dtype!(x, concat!($pname, "s"), go(py, x, out))
         }
 
-        /// Group products, broadcast.
-        #[pyfunction]
-        pub(crate) fn $compose<'py>(
-            py: Python<'py>,
-            a: &Bound<'py, PyAny>,
-            b: &Bound<'py, PyAny>,
-        ) -> PyResult<Bound<'py, PyAny>> {
-            fn go<'py, T: Float>(
-                py: Python<'py>,
-                a: &Bound<'py, PyAny>,
-                b: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                Kernels::pair::<T, $P, $P>(py, a, b, concat!($pname, "s"), |p, q| {
-                    $G::<T>::from_params_unchecked(p)
-                        .compose(&$G::<T>::from_params_unchecked(q))
-                        .params()
-                })
-                .map(freeze)
-            }
-            by_dtype!(a, concat!($pname, "s"), go(py, a, b))
-        }
+        params_pair_fn!(
+            $compose,
+            $G,
+            $P,
+            $pname,
+            compose,
+            "Group products, broadcast."
+        );
 
         /// Inverses.
         #[pyfunction]
