@@ -11,11 +11,12 @@
 //!
 //! | module | contents |
 //! |---|---|
-//! | [`lie`] | the [`LieGroup`] trait; derived operations (plus, minus, between) |
+//! | [`lie`] | the [`LieGroup`] trait; derived operations (plus, minus, between) and the operations with their Jacobians (`compose_jac`, …) |
 //! | [`so2`] | SO(2): [`So2`] |
-//! | [`se2`] | SE(2) on SO(2): [`Se2`], the V matrix |
+//! | [`se`] | SE(n) written once over its rotation group: [`se::Se`], [`se::SeRotation`] |
+//! | [`se2`] | SE(2) = `Se<So2>`: the blocks SO(2) supplies (V, V⁻¹, Jacobian blocks) |
 //! | [`so3`] | SO(3): exp, log, hat, vee, elemental rotations, [`So3`] |
-//! | [`se3`] | SE(3) on SO(3): [`Se3`], the V matrix and its inverse |
+//! | [`se3`] | SE(3) = `Se<So3>`: the blocks SO(3) supplies (V, V⁻¹, Barfoot's Q) |
 //! | [`quat`] | quaternion product, rotation of points, quaternion ↔ matrix |
 //! | [`euler`] | Euler angles, all 24 conventions |
 //! | [`series`] | small-angle series and their thresholds per float type |
@@ -39,6 +40,7 @@ pub mod lie;
 pub mod mat;
 pub mod quat;
 pub mod real;
+pub mod se;
 pub mod se2;
 pub mod se3;
 pub mod series;

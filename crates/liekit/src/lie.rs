@@ -23,14 +23,32 @@ use crate::real::Real;
 
 /// A fixed-size array of scalars: what parameters, tangents, points and
 /// matrices are (`[T; N]` implements it), so generic code can index them.
-pub trait Array<T>: Copy + AsRef<[T]> + AsMut<[T]> + core::fmt::Debug {
+pub trait Array<T>:
+    Copy + AsRef<[T]> + AsMut<[T]> + PartialEq + core::fmt::Debug + Send + Sync
+{
+    /// The number of scalars.
+    const LEN: usize;
     /// All zeros.
     fn zeroed() -> Self;
+    /// The array a slice of exactly [`LEN`](Array::LEN) scalars is (panics
+    /// on any other length).
+    fn from_slice(s: &[T]) -> &Self;
+    /// A copy of the first [`LEN`](Array::LEN) scalars of `s`.
+    #[inline(always)]
+    fn copy_from(s: &[T]) -> Self {
+        *Self::from_slice(&s[..Self::LEN])
+    }
 }
 
 impl<T: Real, const N: usize> Array<T> for [T; N] {
+    const LEN: usize = N;
+    #[inline(always)]
     fn zeroed() -> Self {
         [T::ZERO; N]
+    }
+    #[inline(always)]
+    fn from_slice(s: &[T]) -> &Self {
+        s.try_into().expect("slice of the array's length")
     }
 }
 
@@ -143,6 +161,128 @@ pub trait LieGroup: Copy + Sized {
     fn minus_left(&self, other: &Self) -> Self::Tangent {
         self.compose(&other.inverse()).log()
     }
+
+    // ------------------------------------------------------------------
+    // Operations with their Jacobians (manif's optional outputs), all right
+    // Jacobians: `J` of `f` at `X` is defined by
+    // `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (Solà et al. 2018, Sec. III-C, eq. 41),
+    // with `⊕`/`⊖` on the tangent side for vector-valued `f`.
+
+    /// `(X⁻¹, J)` with `J = ∂X⁻¹/∂X = −Ad(X)` (Solà et al., eq. 62).
+    fn inverse_jac(&self) -> (Self, Self::Jacobian) {
+        (self.inverse(), negated(&self.adjoint()))
+    }
+
+    /// `(Exp(τ), J_r(τ))`: `Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)` (eq. 69).
+    fn exp_jac(tau: &Self::Tangent) -> (Self, Self::Jacobian) {
+        (Self::exp(tau), Self::right_jacobian(tau))
+    }
+
+    /// `(τ, J_r⁻¹(τ))` with `τ = Log(X)`: `Log(X ∘ Exp(δ)) ≈ τ + J_r⁻¹(τ) δ` (eq. 71).
+    fn log_jac(&self) -> (Self::Tangent, Self::Jacobian) {
+        let tau = self.log();
+        (tau, Self::right_jacobian_inv(&tau))
+    }
+
+    /// `(Z, J_X, J_Y)` for `Z = X ∘ Y`: `J_X = Ad(Y⁻¹)`, `J_Y = I` (eqs. 64–65).
+    fn compose_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
+        (
+            self.compose(other),
+            other.inverse().adjoint(),
+            identity_jacobian::<Self>(),
+        )
+    }
+
+    /// `(Z, J_X, J_Y)` for `Z = X⁻¹ ∘ Y`: `J_X = −Ad(Z⁻¹)`, `J_Y = I` (from
+    /// eqs. 62, 64, 65 by the chain rule).
+    fn between_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
+        let z = self.between(other);
+        (
+            z,
+            negated(&z.inverse().adjoint()),
+            identity_jacobian::<Self>(),
+        )
+    }
+
+    /// `(Y, J_X, J_τ)` for `Y = X ∘ Exp(τ)`: `J_X = Ad(Exp(τ))⁻¹ = Ad(Exp(−τ))`,
+    /// `J_τ = J_r(τ)` (eqs. 179–180).
+    fn plus_right_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
+        let e = Self::exp(tau);
+        (
+            self.compose(&e),
+            e.inverse().adjoint(),
+            Self::right_jacobian(tau),
+        )
+    }
+
+    /// `(Y, J_X, J_τ)` for `Y = Exp(τ) ∘ X`: `J_X = I`, `J_τ = Ad(Y⁻¹) J_l(τ)`
+    /// (right perturbations of `X` and `Y`: `Exp(J_l δ) Y = Y Exp(Ad(Y⁻¹) J_l δ)`).
+    fn plus_left_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
+        let y = Self::exp(tau).compose(self);
+        let j = mat_mul::<Self::Scalar, Self::Jacobian>(
+            &y.inverse().adjoint(),
+            &Self::left_jacobian(tau),
+            Self::DOF,
+        );
+        (y, identity_jacobian::<Self>(), j)
+    }
+
+    /// `(τ, J_X, J_Y)` for `τ = Log(Y⁻¹ ∘ X)`: `J_X = J_r⁻¹(τ)`, `J_Y = −J_l⁻¹(τ)`
+    /// (eqs. 181–182).
+    fn minus_right_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
+        let tau = self.minus_right(other);
+        (
+            tau,
+            Self::right_jacobian_inv(&tau),
+            negated(&Self::left_jacobian_inv(&tau)),
+        )
+    }
+
+    /// `(τ, J_X, J_Y)` for `τ = Log(X ∘ Y⁻¹)`: `J_X = J_r⁻¹(τ) Ad(Y)`,
+    /// `J_Y = −J_X` (`X Exp(δ) Y⁻¹ = Exp(τ) Exp(Ad(Y) δ)`).
+    fn minus_left_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
+        let tau = self.minus_left(other);
+        let jx = mat_mul::<Self::Scalar, Self::Jacobian>(
+            &Self::right_jacobian_inv(&tau),
+            &other.adjoint(),
+            Self::DOF,
+        );
+        (tau, jx, negated(&jx))
+    }
+
+    /// `(X p, ∂(X p)/∂X, ∂(X p)/∂p)`: the action with [`act_jacobians`](LieGroup::act_jacobians).
+    fn act_jac(&self, p: &Self::Point) -> (Self::Point, Self::ActJacobian, Self::PointJacobian) {
+        let (jx, jp) = self.act_jacobians(p);
+        (self.act(p), jx, jp)
+    }
+}
+
+/// The `DOF × DOF` identity.
+#[inline(always)]
+pub fn identity_jacobian<G: LieGroup>() -> G::Jacobian {
+    let mut j = G::Jacobian::zeroed();
+    for i in 0..G::DOF {
+        j.as_mut()[i * G::DOF + i] = G::Scalar::ONE;
+    }
+    j
+}
+
+/// `a b` of two `n × n` matrices flattened row-major (each entry a
+/// left-to-right sum).
+#[inline(always)]
+pub fn mat_mul<T: Real, J: Array<T>>(a: &J, b: &J, n: usize) -> J {
+    let (a, b) = (a.as_ref(), b.as_ref());
+    let mut c = J::zeroed();
+    for i in 0..n {
+        for j in 0..n {
+            let mut s = a[i * n] * b[j];
+            for k in 1..n {
+                s += a[i * n + k] * b[k * n + j];
+            }
+            c.as_mut()[i * n + j] = s;
+        }
+    }
+    c
 }
 
 /// `−a` for any array.

@@ -1,6 +1,7 @@
-//! SE(3), rigid motions of 3-space: an [`So3`] rotation and a translation,
-//! stored `[qx, qy, qz, qw, tx, ty, tz]`; tangent `τ = [ρ, φ]` (translation
-//! part first, as Sophus, manif and jaxlie).
+//! SE(3), rigid motions of 3-space: [`Se`] over an [`So3`] rotation, stored
+//! `[qx, qy, qz, qw, tx, ty, tz]`; tangent `τ = [ρ, φ]` (translation part
+//! first, as Sophus, manif and jaxlie). The group operations are written once
+//! in [`crate::se`]; this file holds the blocks SO(3) supplies for them:
 //!
 //! * exp: `R = Exp(φ)`, `t = V(φ) ρ`, where `V` is SO(3)'s left Jacobian
 //!   `V = I + B [φ]× + C [φ]×²`, `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`
@@ -9,12 +10,14 @@
 //!   so [`series::x_minus_sin_over_cube`] uses a series up to θ = 2.5.
 //! * log: `φ = Log(R)`, `ρ = V⁻¹ t` with `V⁻¹ = I − ½[φ]× + D [φ]×²`,
 //!   `D = (1 − (θ/2) cot(θ/2))/θ²` ([`series::inv_left_jacobian_coeff`]).
-//! * compose: `(R₁, t₁)(R₂, t₂) = (R₁R₂, t₁ + R₁t₂)`; inverse `(Rᵀ, −Rᵀt)`.
+//! * Jacobian blocks: Barfoot's `Q` ([`q_block`]) and the closed form of the
+//!   inverse's top-right block ([`inv_q_block`]).
 
-use crate::lie::{check_homogeneous_row, LieGroup};
-use crate::mat::{lincomb3, mul3, neg3, put3};
+use crate::lie::negated;
+use crate::mat::{flat3, lincomb3, mul3};
 use crate::quat;
 use crate::real::{norm, Real};
+use crate::se::{Se, SeRotation};
 use crate::series;
 use crate::so3::{self, hat, So3};
 
@@ -58,8 +61,7 @@ pub fn v_times<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
     let (rho, s) = descale(rho);
     let theta = norm(phi);
     let y = if theta <= series::large_angle() {
-        let b = series::one_minus_cos_over_sq(theta);
-        let c = series::x_minus_sin_over_cube(theta);
+        let (b, c) = so3::v_coeffs(theta);
         let u = cross(phi, &rho);
         let w = cross(phi, &u);
         [
@@ -80,11 +82,7 @@ pub fn v_times<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
 #[cold]
 fn v_times_large<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
     let (e, theta, _) = series::axis_angle_robust(phi);
-    let (b, c) = if theta.is_finite() {
-        ((T::ONE - theta.cos()) / theta, T::ONE - theta.sin() / theta)
-    } else {
-        (T::ZERO, T::ONE)
-    };
+    let (b, c) = so3::v_coeffs_unit(theta);
     let u = cross(&e, rho);
     let w = cross(&e, &u);
     [
@@ -312,249 +310,58 @@ fn scale3<T: Real>(m: &quat::Mat3<T>, s: T) -> quat::Mat3<T> {
     c
 }
 
-/// An element of SE(3): a rotation and a translation.
-///
-/// ```
-/// use liekit::{LieGroup, Se3, So3};
-/// let x = Se3::from_rotation_translation(So3::rz(std::f64::consts::FRAC_PI_2), [1.0, 0.0, 0.0]);
-/// let p = x.act(&[1.0, 0.0, 0.0]);
-/// assert!((p[0] - 1.0).abs() < 1e-15 && (p[1] - 1.0).abs() < 1e-15);
-/// let back = Se3::exp(&x.log());
-/// assert!((back.translation()[0] - 1.0).abs() < 1e-15);
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Se3<T: Real> {
-    r: So3<T>,
-    t: [T; 3],
-}
+/// SE(3): [`Se`] over [`So3`] (parameters `[qx, qy, qz, qw, tx, ty, tz]`,
+/// tangent `[ρ, φ]`, 4×4 matrices).
+pub type Se3<T> = Se<So3<T>>;
 
-impl<T: Real> Se3<T> {
-    /// From a rotation and a translation.
-    pub fn from_rotation_translation(r: So3<T>, t: [T; 3]) -> Self {
-        Se3 { r, t }
-    }
-    /// The rotation part.
-    pub fn rotation(&self) -> So3<T> {
-        self.r
-    }
-    /// The translation part.
-    pub fn translation(&self) -> [T; 3] {
-        self.t
-    }
-}
+/// The blocks SO(3) supplies for SE(3) (Solà et al., App. D; Barfoot 2017).
+impl<T: Real> SeRotation for So3<T> {
+    type SeParams = [T; 7];
+    type SeTangent = [T; 6];
+    type SeMatrix = [T; 16];
+    type SeJacobian = [T; 36];
+    type SeActJacobian = [T; 18];
+    const ZERO_NORM_ERROR: &'static str = "has a rotation part (qx, qy, qz, qw) of zero norm";
 
-impl<T: Real> LieGroup for Se3<T> {
-    type Scalar = T;
-    type Params = [T; 7];
-    type Tangent = [T; 6];
-    type Point = [T; 3];
-    type Matrix = [T; 16];
-    type Jacobian = [T; 36];
-    type ActJacobian = [T; 18];
-    type PointJacobian = [T; 9];
-    const DOF: usize = 6;
-    const PARAMS: usize = 7;
-    const MATRIX_DIM: usize = 4;
-    const POINT_DIM: usize = 3;
-
-    fn identity() -> Self {
-        Se3 {
-            r: So3::identity(),
-            t: [T::ZERO; 3],
-        }
+    #[inline(always)]
+    fn v_times(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
+        v_times(phi, rho)
     }
-    fn exp(tau: &[T; 6]) -> Self {
-        let rho = [tau[0], tau[1], tau[2]];
-        let phi = [tau[3], tau[4], tau[5]];
-        Se3 {
-            r: So3::exp(&phi),
-            t: v_times(&phi, &rho),
-        }
+    #[inline(always)]
+    fn v_inv_times(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
+        v_inv_times(phi, t)
     }
-    fn log(&self) -> [T; 6] {
-        let phi = self.r.log();
-        let rho = v_inv_times(&phi, &self.t);
-        [rho[0], rho[1], rho[2], phi[0], phi[1], phi[2]]
-    }
-    fn compose(&self, other: &Self) -> Self {
-        let rt = self.r.act(&other.t);
-        Se3 {
-            r: self.r.compose(&other.r),
-            t: [self.t[0] + rt[0], self.t[1] + rt[1], self.t[2] + rt[2]],
-        }
-    }
-    fn inverse(&self) -> Self {
-        let ri = self.r.inverse();
-        let t = ri.act(&self.t);
-        Se3 {
-            r: ri,
-            t: [-t[0], -t[1], -t[2]],
-        }
-    }
-    fn act(&self, p: &[T; 3]) -> [T; 3] {
-        let q = self.r.act(p);
-        [q[0] + self.t[0], q[1] + self.t[1], q[2] + self.t[2]]
-    }
-    /// `X⁻¹ Y = (R_Xᵀ R_Y, R_Xᵀ (t_Y − t_X))`: the translations are subtracted
-    /// first (one rounding, relative to the difference) and rotated once,
-    /// instead of `inverse` then `compose` (two rotations whose errors, of the
-    /// size of `t_X` and `t_Y`, add up where the translations nearly cancel).
-    fn between(&self, other: &Self) -> Self {
-        let ri = self.r.inverse();
-        let d = [
-            other.t[0] - self.t[0],
-            other.t[1] - self.t[1],
-            other.t[2] - self.t[2],
-        ];
-        Se3 {
-            r: ri.compose(&other.r),
-            t: ri.act(&d),
-        }
-    }
-    /// `Log(X Y⁻¹)` with `X Y⁻¹ = (R, t_X − R t_Y)`, `R = R_X R_Yᵀ`: one rotation.
-    fn minus_left(&self, other: &Self) -> [T; 6] {
-        let r = self.r.compose(&other.r.inverse());
-        let rt = r.act(&other.t);
-        Se3 {
-            r,
-            t: [self.t[0] - rt[0], self.t[1] - rt[1], self.t[2] - rt[2]],
-        }
-        .log()
-    }
-    fn params(&self) -> [T; 7] {
-        let q = self.r.quat();
-        [q[0], q[1], q[2], q[3], self.t[0], self.t[1], self.t[2]]
-    }
-    fn from_params_unchecked(p: &[T; 7]) -> Self {
-        Se3 {
-            r: So3::from_unit_quat_unchecked([p[0], p[1], p[2], p[3]]),
-            t: [p[4], p[5], p[6]],
-        }
-    }
-    fn from_params(p: &[T; 7]) -> Result<Self, &'static str> {
-        if !p.iter().all(|x| x.is_finite()) {
-            return Err("has a NaN or infinite entry");
-        }
-        let r = So3::from_params(&[p[0], p[1], p[2], p[3]])
-            .map_err(|_| "has a rotation part (qx, qy, qz, qw) of zero norm")?;
-        Ok(Se3 {
-            r,
-            t: [p[4], p[5], p[6]],
-        })
-    }
-    fn to_matrix(&self) -> [T; 16] {
-        let r = self.r.matrix();
-        let (o, z) = (T::ONE, T::ZERO);
-        [
-            r[0][0], r[0][1], r[0][2], self.t[0], r[1][0], r[1][1], r[1][2], self.t[1], r[2][0],
-            r[2][1], r[2][2], self.t[2], z, z, z, o,
-        ]
-    }
-    fn from_matrix(m: &[T; 16]) -> Result<Self, &'static str> {
-        if !m.iter().all(|x| x.is_finite()) {
-            return Err("has a NaN or infinite entry");
-        }
-        let r = So3::from_matrix_checked(&block(m))?;
-        check_homogeneous_row(&m[12..16])?;
-        Ok(Se3 {
-            r,
-            t: [m[3], m[7], m[11]],
-        })
-    }
-    fn from_matrix_unchecked(m: &[T; 16]) -> Self {
-        Se3 {
-            r: So3::from_unit_quat_unchecked(quat::from_matrix(&block(m))),
-            t: [m[3], m[7], m[11]],
-        }
-    }
-    fn hat(tau: &[T; 6]) -> [T; 16] {
-        let z = T::ZERO;
-        let (x, y, w) = (tau[3], tau[4], tau[5]);
-        [
-            z, -w, y, tau[0], w, z, -x, tau[1], -y, x, z, tau[2], z, z, z, z,
-        ]
-    }
-    fn vee(m: &[T; 16]) -> [T; 6] {
-        [
-            m[3],
-            m[7],
-            m[11],
-            so3::half_diff(m[9], m[6]),
-            so3::half_diff(m[2], m[8]),
-            so3::half_diff(m[4], m[1]),
-        ]
-    }
-    /// `Ad = [[R, [t]× R], [0, R]]` (Solà et al., App. D).
-    fn adjoint(&self) -> [T; 36] {
-        let r = self.r.matrix();
-        let mut out = [T::ZERO; 36];
-        put3(&mut out, 6, 0, 0, &r);
-        put3(&mut out, 6, 0, 1, &mul3(&hat(&self.t), &r));
-        put3(&mut out, 6, 1, 1, &r);
-        out
-    }
-    /// `ad([ρ, φ]) = [[[φ]×, [ρ]×], [0, [φ]×]]`.
-    fn ad(tau: &[T; 6]) -> [T; 36] {
-        let (rho, phi) = split(tau);
-        let k = hat(&phi);
-        let mut out = [T::ZERO; 36];
-        put3(&mut out, 6, 0, 0, &k);
-        put3(&mut out, 6, 0, 1, &hat(&rho));
-        put3(&mut out, 6, 1, 1, &k);
-        out
-    }
-    /// Solà et al., App. D: `J_r(ρ, φ) = [[J_r(φ), Q(−ρ, −φ)], [0, J_r(φ)]]`.
-    fn right_jacobian(tau: &[T; 6]) -> [T; 36] {
-        let (rho, phi) = split(tau);
-        let jr = so3::right_jacobian(&phi);
+    /// `(J_r(φ), Q(−ρ, −φ), J_r(φ))`: `V(φ)ᵀ = V(−φ) = J_r(φ)`.
+    #[inline(always)]
+    fn jr_blocks(rho: &[T; 3], phi: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
+        let jr = flat3(&so3::right_jacobian(phi));
         let q = q_block(&[-rho[0], -rho[1], -rho[2]], &[-phi[0], -phi[1], -phi[2]]);
-        let mut out = [T::ZERO; 36];
-        put3(&mut out, 6, 0, 0, &jr);
-        put3(&mut out, 6, 0, 1, &q);
-        put3(&mut out, 6, 1, 1, &jr);
-        out
+        (jr, flat3(&q), jr)
     }
-    /// `J_r⁻¹ = [[J_r⁻¹(φ), −J_r⁻¹(φ) Q(−ρ, −φ) J_r⁻¹(φ)], [0, J_r⁻¹(φ)]]`, the
-    /// top-right block in the closed form of [`inv_q_block`] (not as the
-    /// product, whose factors' rounding errors it amplifies up to ~5 eps).
-    fn right_jacobian_inv(tau: &[T; 6]) -> [T; 36] {
-        let (rho, phi) = split(tau);
-        let ji = so3::right_jacobian_inv(&phi);
-        let blk = inv_q_block(&rho, &phi);
-        let mut out = [T::ZERO; 36];
-        put3(&mut out, 6, 0, 0, &ji);
-        put3(&mut out, 6, 0, 1, &blk);
-        put3(&mut out, 6, 1, 1, &ji);
-        out
+    /// `(J_r⁻¹(φ), −J_r⁻¹ Q J_r⁻¹, J_r⁻¹(φ))`, the middle block in the closed
+    /// form of [`inv_q_block`] (not as the product, whose factors' rounding
+    /// errors it amplifies up to ~5 eps).
+    #[inline(always)]
+    fn jr_inv_blocks(rho: &[T; 3], phi: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
+        let ji = flat3(&so3::right_jacobian_inv(phi));
+        (ji, flat3(&inv_q_block(rho, phi)), ji)
     }
-    /// `∂(R p + t)/∂T = [R, −R [p]×]` (Solà et al., App. D); `∂/∂p = R`.
-    fn act_jacobians(&self, p: &[T; 3]) -> ([T; 18], [T; 9]) {
-        let r = self.r.matrix();
-        let m = neg3(&mul3(&r, &hat(p)));
-        let mut j = [T::ZERO; 18];
-        for i in 0..3 {
-            for k in 0..3 {
-                j[i * 6 + k] = r[i][k];
-                j[i * 6 + 3 + k] = m[i][k];
-            }
-        }
-        (j, crate::mat::flat3(&r))
+    /// `M(p) = −[p]×` (`φ × p = −[p]× φ`).
+    #[inline(always)]
+    fn generator(p: &[T; 3]) -> [T; 9] {
+        negated(&flat3(&hat(p)))
     }
-}
-
-#[inline(always)]
-fn split<T: Real>(tau: &[T; 6]) -> ([T; 3], [T; 3]) {
-    ([tau[0], tau[1], tau[2]], [tau[3], tau[4], tau[5]])
-}
-
-#[inline(always)]
-fn block<T: Real>(m: &[T; 16]) -> quat::Mat3<T> {
-    [[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lie::LieGroup;
+    use crate::mat::neg3;
+
+    fn split(tau: &[f64; 6]) -> ([f64; 3], [f64; 3]) {
+        ([tau[0], tau[1], tau[2]], [tau[3], tau[4], tau[5]])
+    }
 
     fn block_by_product(tau: &[f64; 6]) -> quat::Mat3<f64> {
         let (rho, phi) = split(tau);

@@ -146,11 +146,34 @@ pub fn right_jacobian<T: Real>(w: &[T; 3]) -> Mat3<T> {
     if theta > series::large_angle() {
         return right_jacobian_large(w);
     }
-    let b = series::one_minus_cos_over_sq(theta);
-    let c = series::x_minus_sin_over_cube(theta);
+    let (b, c) = v_coeffs(theta);
     let k = hat(w);
     let k2 = mul3(&k, &k);
     lincomb3(&[(T::ONE, &eye3()), (-b, &k), (c, &k2)])
+}
+
+/// The coefficients `(B, C)` of SO(3)'s left Jacobian, which is SE(3)'s `V`:
+/// `V(ω) = J_l(ω) = I + B [ω]× + C [ω]×²`, `B = (1 − cos θ)/θ²`,
+/// `C = (θ − sin θ)/θ³` (without cancellation; for θ ≤ [`series::large_angle`]).
+/// Shared by [`right_jacobian`] (`J_r(ω) = V(−ω)`) and SE(3)'s `V ρ`.
+#[inline(always)]
+pub fn v_coeffs<T: Real>(theta: T) -> (T, T) {
+    (
+        series::one_minus_cos_over_sq(theta),
+        series::x_minus_sin_over_cube(theta),
+    )
+}
+
+/// [`v_coeffs`] times `θ` and `θ²`, for the unit axis `u`:
+/// `V = I + ((1 − cos θ)/θ) [u]× + (1 − sin θ/θ) [u]×²`, used above
+/// [`series::large_angle`] (where `θ²` may overflow); `(0, 1)` for an infinite θ.
+#[inline]
+pub fn v_coeffs_unit<T: Real>(theta: T) -> (T, T) {
+    if theta.is_finite() {
+        ((T::ONE - theta.cos()) / theta, T::ONE - theta.sin() / theta)
+    } else {
+        (T::ZERO, T::ONE)
+    }
 }
 
 /// The inverse right Jacobian of SO(3) (Solà et al., eq. 144):
@@ -195,11 +218,7 @@ pub(crate) fn eye_plus_axis_terms<T: Real>(u: &[T; 3], a: T, b: T) -> Mat3<T> {
 #[cold]
 fn right_jacobian_large<T: Real>(w: &[T; 3]) -> Mat3<T> {
     let (u, theta, _) = series::axis_angle_robust(w);
-    let (b, c) = if theta.is_finite() {
-        ((T::ONE - theta.cos()) / theta, T::ONE - theta.sin() / theta)
-    } else {
-        (T::ZERO, T::ONE)
-    };
+    let (b, c) = v_coeffs_unit(theta);
     eye_plus_axis_terms(&u, -b, c)
 }
 

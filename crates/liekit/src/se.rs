@@ -1,0 +1,382 @@
+//! SE(n) = SO(n) ⋉ ℝⁿ, written once over its rotation group: [`Se<R>`] is
+//! SE(3) for `R = So3` ([`Se3`](crate::Se3)) and SE(2) for `R = So2`
+//! ([`Se2`](crate::Se2)).
+//!
+//! An element is a rotation `R` and a translation `t`, stored as the
+//! rotation's parameters followed by `t`; it acts as `p ↦ R p + t`; its matrix
+//! is `[[R, t], [0, 1]]`; its tangent is `τ = [ρ, φ]` (translation part first,
+//! as Sophus, manif and jaxlie). Everything is derived from the rotation
+//! group's own operations plus the blocks it supplies through [`SeRotation`]
+//! (Solà et al., "A micro Lie theory", 2018, App. C for SE(2), App. D for SE(3)):
+//!
+//! | operation | formula |
+//! |---|---|
+//! | exp | `(Exp(φ), V(φ) ρ)` |
+//! | log | `φ = Log(R)`, `ρ = V(φ)⁻¹ t` |
+//! | compose | `(R₁R₂, t₁ + R₁t₂)`; inverse `(Rᵀ, −Rᵀt)` |
+//! | between | `(R₁ᵀR₂, R₁ᵀ(t₂ − t₁))`: translations subtracted before the one rotation |
+//! | adjoint | `[[R, −M(t) Ad_R], [0, Ad_R]]` |
+//! | ad | `[[φ^, −M(ρ)], [0, ad(φ)]]` |
+//! | right Jacobian | `[[Vᵀ, Q], [0, J_r(φ)]]`, `Q` supplied by the rotation group |
+//! | act Jacobians | `[R, ∂(R p)/∂R]`, `R` |
+//!
+//! where `M(p)` is the rotation group's generator matrix, `φ^ p = M(p) φ`
+//! (SO(3): `−[p]×`; SO(2): `[−p₁, p₀]ᵀ`). Adding a rigid-motion group over a
+//! new rotation group (or a Sim(3)-like group) means implementing
+//! [`SeRotation`] for it: `V ρ`, `V⁻¹ t`, the Jacobian blocks and `M`.
+
+use crate::lie::{check_homogeneous_row, Array, LieGroup};
+use crate::real::Real;
+
+/// What a rotation group supplies for its rigid-motion group [`Se<R>`].
+///
+/// Matrices are flattened row-major: `PointJacobian` is `n × n`,
+/// `ActJacobian` is `n × dof` (`n` the point dimension, `dof` the rotation's).
+pub trait SeRotation: LieGroup {
+    /// `[rotation params…, t…]`.
+    type SeParams: Array<Self::Scalar>;
+    /// `[ρ…, φ…]`.
+    type SeTangent: Array<Self::Scalar>;
+    /// `(n + 1) × (n + 1)`.
+    type SeMatrix: Array<Self::Scalar>;
+    /// `(n + dof) × (n + dof)`.
+    type SeJacobian: Array<Self::Scalar>;
+    /// `n × (n + dof)`.
+    type SeActJacobian: Array<Self::Scalar>;
+    /// The error of a zero-norm rotation part, naming the rotation's
+    /// parameters: `"has a rotation part (qx, qy, qz, qw) of zero norm"`.
+    const ZERO_NORM_ERROR: &'static str;
+
+    /// `V(φ) ρ`: the translation of `Exp([ρ, φ])`.
+    fn v_times(phi: &Self::Tangent, rho: &Self::Point) -> Self::Point;
+    /// `V(φ)⁻¹ t`: the `ρ` of `Log`.
+    fn v_inv_times(phi: &Self::Tangent, t: &Self::Point) -> Self::Point;
+    /// The blocks of the right Jacobian `[[A, B], [0, C]]` of `[ρ, φ]`:
+    /// `A = V(φ)ᵀ` (`n × n`), `B` (`n × dof`), `C = J_r(φ)` (`dof × dof`).
+    fn jr_blocks(
+        rho: &Self::Point,
+        phi: &Self::Tangent,
+    ) -> (Self::PointJacobian, Self::ActJacobian, Self::Jacobian);
+    /// The same blocks of the inverse right Jacobian `[[A⁻¹, −A⁻¹BC⁻¹], [0, C⁻¹]]`.
+    fn jr_inv_blocks(
+        rho: &Self::Point,
+        phi: &Self::Tangent,
+    ) -> (Self::PointJacobian, Self::ActJacobian, Self::Jacobian);
+    /// `M(p)` (`n × dof`) with `φ^ p = M(p) φ`.
+    fn generator(p: &Self::Point) -> Self::ActJacobian;
+}
+
+/// An element of SE(n) over the rotation group `R`: a rotation and a
+/// translation.
+///
+/// ```
+/// use liekit::{LieGroup, Se3, So3};
+/// let x = Se3::from_rotation_translation(So3::rz(std::f64::consts::FRAC_PI_2), [1.0, 0.0, 0.0]);
+/// let p = x.act(&[1.0, 0.0, 0.0]);
+/// assert!((p[0] - 1.0).abs() < 1e-15 && (p[1] - 1.0).abs() < 1e-15);
+/// let back = Se3::exp(&x.log());
+/// assert!((back.translation()[0] - 1.0).abs() < 1e-15);
+/// ```
+#[derive(Clone, Copy)]
+pub struct Se<R: SeRotation> {
+    r: R,
+    t: R::Point,
+}
+
+impl<R: SeRotation + core::fmt::Debug> core::fmt::Debug for Se<R> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Se")
+            .field("r", &self.r)
+            .field("t", &self.t)
+            .finish()
+    }
+}
+
+impl<R: SeRotation + PartialEq> PartialEq for Se<R> {
+    fn eq(&self, other: &Self) -> bool {
+        self.r == other.r && self.t == other.t
+    }
+}
+
+impl<R: SeRotation> Se<R> {
+    /// From a rotation and a translation.
+    pub fn from_rotation_translation(r: R, t: R::Point) -> Self {
+        Se { r, t }
+    }
+    /// The rotation part.
+    pub fn rotation(&self) -> R {
+        self.r
+    }
+    /// The translation part.
+    pub fn translation(&self) -> R::Point {
+        self.t
+    }
+}
+
+/// `a + b` or `a − b` entry by entry.
+#[inline(always)]
+fn add<T: Real, A: Array<T>>(a: &A, b: &A, sign: T) -> A {
+    let mut c = *a;
+    for (x, y) in c.as_mut().iter_mut().zip(b.as_ref()) {
+        *x = if sign > T::ZERO { *x + *y } else { *x - *y };
+    }
+    c
+}
+
+/// Writes the `rows × cols` row-major `block` into the `n`-column row-major
+/// `out` at (`r0`, `c0`).
+#[inline(always)]
+fn put<T: Real>(out: &mut [T], n: usize, r0: usize, c0: usize, block: &[T], cols: usize) {
+    for (i, row) in block.chunks_exact(cols).enumerate() {
+        out[(r0 + i) * n + c0..(r0 + i) * n + c0 + cols].copy_from_slice(row);
+    }
+}
+
+/// The `[[A, B], [0, C]]` Jacobian of the blocks `(A, B, C)`.
+#[inline(always)]
+fn assemble<R: SeRotation>(
+    (a, b, c): (R::PointJacobian, R::ActJacobian, R::Jacobian),
+) -> R::SeJacobian {
+    let (n, d) = (R::POINT_DIM, R::DOF);
+    let mut out = R::SeJacobian::zeroed();
+    let o = out.as_mut();
+    put(o, n + d, 0, 0, a.as_ref(), n);
+    put(o, n + d, 0, n, b.as_ref(), d);
+    put(o, n + d, n, n, c.as_ref(), d);
+    out
+}
+
+impl<R: SeRotation> Se<R> {
+    #[inline(always)]
+    fn split(tau: &R::SeTangent) -> (R::Point, R::Tangent) {
+        let s = tau.as_ref();
+        (
+            R::Point::copy_from(s),
+            R::Tangent::copy_from(&s[R::POINT_DIM..]),
+        )
+    }
+    #[inline(always)]
+    fn join(rho: &R::Point, phi: &R::Tangent) -> R::SeTangent {
+        let mut tau = R::SeTangent::zeroed();
+        let o = tau.as_mut();
+        o[..R::POINT_DIM].copy_from_slice(rho.as_ref());
+        o[R::POINT_DIM..].copy_from_slice(phi.as_ref());
+        tau
+    }
+    /// The rotation block and the translation column of a homogeneous matrix.
+    #[inline(always)]
+    fn blocks(m: &R::SeMatrix) -> (R::Matrix, R::Point) {
+        let n = R::POINT_DIM;
+        let m = m.as_ref();
+        let mut r = R::Matrix::zeroed();
+        let mut t = R::Point::zeroed();
+        for i in 0..n {
+            r.as_mut()[i * n..(i + 1) * n].copy_from_slice(&m[i * (n + 1)..i * (n + 1) + n]);
+            t.as_mut()[i] = m[i * (n + 1) + n];
+        }
+        (r, t)
+    }
+}
+
+impl<R: SeRotation> LieGroup for Se<R> {
+    type Scalar = R::Scalar;
+    type Params = R::SeParams;
+    type Tangent = R::SeTangent;
+    type Point = R::Point;
+    type Matrix = R::SeMatrix;
+    type Jacobian = R::SeJacobian;
+    type ActJacobian = R::SeActJacobian;
+    type PointJacobian = R::PointJacobian;
+    const DOF: usize = R::POINT_DIM + R::DOF;
+    const PARAMS: usize = R::PARAMS + R::POINT_DIM;
+    const MATRIX_DIM: usize = R::POINT_DIM + 1;
+    const POINT_DIM: usize = R::POINT_DIM;
+
+    fn identity() -> Self {
+        Se {
+            r: R::identity(),
+            t: R::Point::zeroed(),
+        }
+    }
+    fn exp(tau: &R::SeTangent) -> Self {
+        let (rho, phi) = Self::split(tau);
+        Se {
+            r: R::exp(&phi),
+            t: R::v_times(&phi, &rho),
+        }
+    }
+    fn log(&self) -> R::SeTangent {
+        let phi = self.r.log();
+        Self::join(&R::v_inv_times(&phi, &self.t), &phi)
+    }
+    fn compose(&self, other: &Self) -> Self {
+        Se {
+            r: self.r.compose(&other.r),
+            t: add(&self.t, &self.r.act(&other.t), R::Scalar::ONE),
+        }
+    }
+    fn inverse(&self) -> Self {
+        let ri = self.r.inverse();
+        Se {
+            r: ri,
+            t: crate::lie::negated(&ri.act(&self.t)),
+        }
+    }
+    fn act(&self, p: &R::Point) -> R::Point {
+        add(&self.r.act(p), &self.t, R::Scalar::ONE)
+    }
+    /// `X⁻¹ Y = (R_Xᵀ R_Y, R_Xᵀ (t_Y − t_X))`: the translations are subtracted
+    /// first (one rounding, relative to the difference) and rotated once,
+    /// instead of `inverse` then `compose` (two rotations whose errors, of the
+    /// size of `t_X` and `t_Y`, add up where the translations nearly cancel).
+    fn between(&self, other: &Self) -> Self {
+        let ri = self.r.inverse();
+        Se {
+            r: ri.compose(&other.r),
+            t: ri.act(&add(&other.t, &self.t, -R::Scalar::ONE)),
+        }
+    }
+    /// `Log(X Y⁻¹)` with `X Y⁻¹ = (R, t_X − R t_Y)`, `R = R_X R_Yᵀ`: one rotation.
+    fn minus_left(&self, other: &Self) -> R::SeTangent {
+        let r = self.r.compose(&other.r.inverse());
+        let rt = r.act(&other.t);
+        Se {
+            r,
+            t: add(&self.t, &rt, -R::Scalar::ONE),
+        }
+        .log()
+    }
+    fn params(&self) -> R::SeParams {
+        let mut p = R::SeParams::zeroed();
+        let o = p.as_mut();
+        o[..R::PARAMS].copy_from_slice(self.r.params().as_ref());
+        o[R::PARAMS..].copy_from_slice(self.t.as_ref());
+        p
+    }
+    fn from_params_unchecked(p: &R::SeParams) -> Self {
+        let s = p.as_ref();
+        Se {
+            r: R::from_params_unchecked(&R::Params::copy_from(s)),
+            t: R::Point::copy_from(&s[R::PARAMS..]),
+        }
+    }
+    fn from_params(p: &R::SeParams) -> Result<Self, &'static str> {
+        let s = p.as_ref();
+        if !s.iter().all(|x| x.is_finite()) {
+            return Err("has a NaN or infinite entry");
+        }
+        let r = R::from_params(&R::Params::copy_from(s)).map_err(|_| R::ZERO_NORM_ERROR)?;
+        Ok(Se {
+            r,
+            t: R::Point::copy_from(&s[R::PARAMS..]),
+        })
+    }
+    fn to_matrix(&self) -> R::SeMatrix {
+        self.to_matrix_with(&self.r.to_matrix(), R::Scalar::ONE)
+    }
+    fn from_matrix(m: &R::SeMatrix) -> Result<Self, &'static str> {
+        if !m.as_ref().iter().all(|x| x.is_finite()) {
+            return Err("has a NaN or infinite entry");
+        }
+        let (rb, t) = Self::blocks(m);
+        let r = R::from_matrix(&rb)?;
+        let n = R::POINT_DIM;
+        check_homogeneous_row(&m.as_ref()[n * (n + 1)..])?;
+        Ok(Se { r, t })
+    }
+    fn from_matrix_unchecked(m: &R::SeMatrix) -> Self {
+        let (rb, t) = Self::blocks(m);
+        Se {
+            r: R::from_matrix_unchecked(&rb),
+            t,
+        }
+    }
+    /// `[[φ^, ρ], [0, 0]]`.
+    fn hat(tau: &R::SeTangent) -> R::SeMatrix {
+        let (rho, phi) = Self::split(tau);
+        Se {
+            r: R::identity(),
+            t: rho,
+        }
+        .to_matrix_with(&R::hat(&phi), R::Scalar::ZERO)
+    }
+    fn vee(m: &R::SeMatrix) -> R::SeTangent {
+        let (rb, t) = Self::blocks(m);
+        Self::join(&t, &R::vee(&rb))
+    }
+    /// `Ad = [[R, −M(t) Ad_R], [0, Ad_R]]` (Solà et al., App. C, D: SE(3)
+    /// `[[R, [t]× R], [0, R]]`, SE(2) `[[R, −[1]× t], [0, 1]]`).
+    fn adjoint(&self) -> R::SeJacobian {
+        let ad_r = self.r.adjoint();
+        let m = crate::lie::negated(&R::generator(&self.t));
+        let top = rect_mul::<R>(&m, &ad_r);
+        let rm = self.r.to_matrix();
+        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
+    }
+    /// `ad([ρ, φ]) = [[φ^, −M(ρ)], [0, ad(φ)]]`.
+    fn ad(tau: &R::SeTangent) -> R::SeJacobian {
+        let (rho, phi) = Self::split(tau);
+        let h = R::hat(&phi);
+        assemble::<R>((
+            R::PointJacobian::copy_from(h.as_ref()),
+            crate::lie::negated(&R::generator(&rho)),
+            R::ad(&phi),
+        ))
+    }
+    /// `J_r = [[V(φ)ᵀ, Q], [0, J_r(φ)]]` with the rotation group's blocks
+    /// (SE(3): `Q = Q(−ρ, −φ)`, Barfoot's block).
+    fn right_jacobian(tau: &R::SeTangent) -> R::SeJacobian {
+        let (rho, phi) = Self::split(tau);
+        assemble::<R>(R::jr_blocks(&rho, &phi))
+    }
+    /// `J_r⁻¹ = [[V(φ)⁻ᵀ, −V⁻ᵀ Q J_r(φ)⁻¹], [0, J_r(φ)⁻¹]]`, the top-right block
+    /// in the rotation group's closed form.
+    fn right_jacobian_inv(tau: &R::SeTangent) -> R::SeJacobian {
+        let (rho, phi) = Self::split(tau);
+        assemble::<R>(R::jr_inv_blocks(&rho, &phi))
+    }
+    /// `∂(R p + t)/∂X = [R, ∂(R p)/∂R]`; `∂/∂p = R`.
+    fn act_jacobians(&self, p: &R::Point) -> (R::SeActJacobian, R::PointJacobian) {
+        let (jr, rm) = self.r.act_jacobians(p);
+        let (n, d) = (R::POINT_DIM, R::DOF);
+        let mut j = R::SeActJacobian::zeroed();
+        let o = j.as_mut();
+        put(o, n + d, 0, 0, rm.as_ref(), n);
+        put(o, n + d, 0, n, jr.as_ref(), d);
+        (j, rm)
+    }
+}
+
+impl<R: SeRotation> Se<R> {
+    /// `[[a, t], [0, …, corner]]` for an `n × n` block `a`.
+    #[inline(always)]
+    fn to_matrix_with(&self, a: &R::Matrix, corner: R::Scalar) -> R::SeMatrix {
+        let n = R::POINT_DIM;
+        let mut m = R::SeMatrix::zeroed();
+        let o = m.as_mut();
+        for i in 0..n {
+            o[i * (n + 1)..i * (n + 1) + n].copy_from_slice(&a.as_ref()[i * n..(i + 1) * n]);
+            o[i * (n + 1) + n] = self.t.as_ref()[i];
+        }
+        o[(n + 1) * (n + 1) - 1] = corner;
+        m
+    }
+}
+
+/// `m a` for `m` `n × dof` and `a` `dof × dof` (each entry a left-to-right sum).
+#[inline(always)]
+fn rect_mul<R: SeRotation>(m: &R::ActJacobian, a: &R::Jacobian) -> R::ActJacobian {
+    let (n, d) = (R::POINT_DIM, R::DOF);
+    let (m, a) = (m.as_ref(), a.as_ref());
+    let mut c = R::ActJacobian::zeroed();
+    for i in 0..n {
+        for j in 0..d {
+            let mut s = m[i * d] * a[j];
+            for k in 1..d {
+                s += m[i * d + k] * a[k * d + j];
+            }
+            c.as_mut()[i * d + j] = s;
+        }
+    }
+    c
+}
