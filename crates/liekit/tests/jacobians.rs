@@ -104,6 +104,154 @@ fn check<G: LieGroup<Scalar = f64>>(tau: &[f64], other: &[f64], p: &[f64]) {
         }
     }
     assert_close("Ad(XY)", &axy, &prod, tau);
+    check_composites(&x, &y, tau, other, p);
+}
+
+/// The operations with their Jacobians (`*_jac`): values equal the plain
+/// operations bit for bit, Jacobians equal their definitions by finite
+/// differences (right perturbations: `f(X Exp(δ)) ≈ f(X) Exp(J δ)`, and
+/// `f(X) ⊕ J δ` for tangent-valued `f`).
+fn check_composites<G: LieGroup<Scalar = f64>>(
+    x: &G,
+    y: &G,
+    tau: &[f64],
+    other: &[f64],
+    p: &[f64],
+) {
+    let d = G::DOF;
+    let exp = |t: &[f64]| G::exp(&fill(t));
+    let log = |g: G| vec_of(g.log().as_ref());
+    let pr = |g: G| vec_of(g.params().as_ref());
+    let v = |a: &[f64]| a.to_vec();
+    let sub = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x - y).collect() };
+    let right = |x: &G, e: &[f64]| x.compose(&exp(e));
+    // an element-valued f: J δ ≈ Log(f(X)⁻¹ f(X Exp(δ)))
+    let elem_fd = |z: G, f: &dyn Fn(&[f64]) -> G| fd(d, d, |e| log(z.inverse().compose(&f(e))));
+
+    let (z, ja, jb) = x.compose_jac(y);
+    assert_eq!(pr(z), pr(x.compose(y)), "compose_jac value");
+    assert_close(
+        "compose_jac X",
+        &vec_of(ja.as_ref()),
+        &elem_fd(z, &|e| right(x, e).compose(y)),
+        tau,
+    );
+    assert_close(
+        "compose_jac Y",
+        &vec_of(jb.as_ref()),
+        &elem_fd(z, &|e| x.compose(&right(y, e))),
+        tau,
+    );
+
+    let (z, ja, jb) = x.between_jac(y);
+    assert_eq!(pr(z), pr(x.between(y)), "between_jac value");
+    assert_close(
+        "between_jac X",
+        &vec_of(ja.as_ref()),
+        &elem_fd(z, &|e| right(x, e).between(y)),
+        tau,
+    );
+    assert_close(
+        "between_jac Y",
+        &vec_of(jb.as_ref()),
+        &elem_fd(z, &|e| x.between(&right(y, e))),
+        tau,
+    );
+
+    let (z, j) = x.inverse_jac();
+    assert_eq!(pr(z), pr(x.inverse()), "inverse_jac value");
+    assert_close(
+        "inverse_jac",
+        &vec_of(j.as_ref()),
+        &elem_fd(z, &|e| right(x, e).inverse()),
+        tau,
+    );
+
+    let (z, j) = G::exp_jac(&fill(other));
+    assert_eq!(pr(z), pr(exp(other)), "exp_jac value");
+    assert_close(
+        "exp_jac",
+        &vec_of(j.as_ref()),
+        &elem_fd(z, &|e| exp(&add(other, e))),
+        other,
+    );
+
+    let (t, j) = x.log_jac();
+    assert_eq!(vec_of(t.as_ref()), log(*x), "log_jac value");
+    let num = fd(d, d, |e| sub(&log(right(x, e)), t.as_ref()));
+    assert_close("log_jac", &vec_of(j.as_ref()), &num, tau);
+
+    let o: G::Tangent = fill(other);
+    let (z, jx, jt) = x.plus_right_jac(&o);
+    assert_eq!(pr(z), pr(x.plus_right(&o)), "plus_right_jac value");
+    assert_close(
+        "plus_right_jac X",
+        &vec_of(jx.as_ref()),
+        &elem_fd(z, &|e| right(x, e).plus_right(&o)),
+        tau,
+    );
+    assert_close(
+        "plus_right_jac τ",
+        &vec_of(jt.as_ref()),
+        &elem_fd(z, &|e| x.plus_right(&fill(&add(other, e)))),
+        tau,
+    );
+
+    let (z, jx, jt) = x.plus_left_jac(&o);
+    assert_eq!(pr(z), pr(x.plus_left(&o)), "plus_left_jac value");
+    assert_close(
+        "plus_left_jac X",
+        &vec_of(jx.as_ref()),
+        &elem_fd(z, &|e| right(x, e).plus_left(&o)),
+        tau,
+    );
+    assert_close(
+        "plus_left_jac τ",
+        &vec_of(jt.as_ref()),
+        &elem_fd(z, &|e| x.plus_left(&fill(&add(other, e)))),
+        tau,
+    );
+
+    let (t, jx, jy) = x.minus_right_jac(y);
+    assert_eq!(
+        vec_of(t.as_ref()),
+        v(x.minus_right(y).as_ref()),
+        "minus_right_jac value"
+    );
+    let num = fd(d, d, |e| {
+        sub(right(x, e).minus_right(y).as_ref(), t.as_ref())
+    });
+    assert_close("minus_right_jac X", &vec_of(jx.as_ref()), &num, tau);
+    let num = fd(d, d, |e| {
+        sub(x.minus_right(&right(y, e)).as_ref(), t.as_ref())
+    });
+    assert_close("minus_right_jac Y", &vec_of(jy.as_ref()), &num, tau);
+
+    let (t, jx, jy) = x.minus_left_jac(y);
+    assert_eq!(
+        vec_of(t.as_ref()),
+        v(x.minus_left(y).as_ref()),
+        "minus_left_jac value"
+    );
+    let num = fd(d, d, |e| {
+        sub(right(x, e).minus_left(y).as_ref(), t.as_ref())
+    });
+    assert_close("minus_left_jac X", &vec_of(jx.as_ref()), &num, tau);
+    let num = fd(d, d, |e| {
+        sub(x.minus_left(&right(y, e)).as_ref(), t.as_ref())
+    });
+    assert_close("minus_left_jac Y", &vec_of(jy.as_ref()), &num, tau);
+
+    let pt: G::Point = fill(p);
+    let (q, jg, jp) = x.act_jac(&pt);
+    assert_eq!(
+        vec_of(q.as_ref()),
+        vec_of(x.act(&pt).as_ref()),
+        "act_jac value"
+    );
+    let (jg2, jp2) = x.act_jacobians(&pt);
+    assert_eq!(vec_of(jg.as_ref()), vec_of(jg2.as_ref()));
+    assert_eq!(vec_of(jp.as_ref()), vec_of(jp2.as_ref()));
 }
 
 fn points(dof: usize) -> Vec<Vec<f64>> {
