@@ -190,6 +190,60 @@ def test_axis_angle():
         SO3.from_axis_angle([[1, 0, 0], [0, 0, 0]], 1.0)
 
 
+@pytest.mark.parametrize("degrees", [False, True])
+def test_axis_angle_scalar_angle_and_broadcasting(degrees):
+    """A scalar angle (0-d after the degree conversion too) gives shape (); one
+    angle broadcasts over many axes and one axis over many angles."""
+    unit = np.rad2deg(1.0) if degrees else 1.0
+    z = [0, 0, 1]
+    one = SO3.from_axis_angle(z, 0.5 * unit, degrees=degrees)
+    assert one.shape == () and one.dtype == np.float64
+    assert np.allclose(one.as_matrix(), rodrigues([0, 0, 0.5]), atol=1e-15)
+    for angle in [90, np.float64(90.0), np.array(90.0), np.float32(90.0)]:
+        r = SO3.from_axis_angle(z, angle * (1.0 if degrees else np.pi / 180), degrees=degrees)
+        assert r.shape == ()
+        assert np.allclose(r.as_matrix(), rodrigues([0, 0, np.pi / 2]), atol=1e-6)
+    axes = np.array([[1.0, 0, 0], [0, 2.0, 0], [0, 0, 3.0], [1.0, 1, 1]])
+    many_axes = SO3.from_axis_angle(axes, 0.7 * unit, degrees=degrees)
+    assert many_axes.shape == (4,)
+    u = axes / np.linalg.norm(axes, axis=-1, keepdims=True)
+    for k in range(4):
+        assert np.allclose(many_axes.as_matrix()[k], rodrigues(0.7 * u[k]), atol=1e-15)
+    angles = np.array([[0.1, 0.2, 0.3], [-1.0, 2.0, 3.0]])
+    many_angles = SO3.from_axis_angle([1, 1, 1], angles * unit, degrees=degrees)
+    assert many_angles.shape == (2, 3)
+    assert np.allclose(many_angles.magnitude(), np.abs(angles), atol=1e-15)
+    grid = SO3.from_axis_angle(axes[:, None, :], angles[1] * unit, degrees=degrees)
+    assert grid.shape == (4, 3)
+    assert np.allclose(grid.as_matrix()[3, 2], rodrigues(3.0 * u[3]), atol=1e-14)
+    with pytest.raises(ValueError):
+        SO3.from_axis_angle(axes, np.ones(3), degrees=degrees)
+
+
+@pytest.mark.parametrize("degrees", [False, True])
+@pytest.mark.parametrize(
+    ("axis_dtype", "angle_dtype", "expected"),
+    [
+        (np.float32, np.float32, np.float32),
+        (np.float64, np.float64, np.float64),
+        (np.float32, np.float64, np.float64),
+        (np.float64, np.float32, np.float64),
+        (np.int64, np.float32, np.float64),
+        (np.float32, np.int64, np.float64),
+        (np.int64, np.int64, np.float64),
+    ],
+)
+def test_axis_angle_dtypes(axis_dtype, angle_dtype, expected, degrees):
+    """NumPy's promotion of the two dtypes (integers count as float64), for a
+    scalar angle and for batches."""
+    axis = np.array([0, 0, 2], axis_dtype)
+    for angle in [np.array(1, angle_dtype), np.array([1, 2], angle_dtype)]:
+        r = SO3.from_axis_angle(axis, angle, degrees=degrees)
+        assert r.dtype == expected and r.shape == angle.shape
+        ref = np.deg2rad(angle.astype(np.float64)) if degrees else angle.astype(np.float64)
+        assert np.allclose(r.magnitude(), ref, atol=8 * np.finfo(expected).eps)
+
+
 def test_elementals_take_any_shape():
     a = np.linspace(-3, 3, 6).reshape(2, 3)
     for f, k in [(SO3.rx, 0), (SO3.ry, 1), (SO3.rz, 2)]:

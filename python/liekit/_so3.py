@@ -176,8 +176,14 @@ class SO3(LieGroup):
         ----------
         axis : array_like, shape (..., 3)
             Any non-zero norm (normalized here).
-        angle : array_like, shape (...)
-            Broadcast against the batch shape of ``axis``.
+        angle : float or array_like, shape (...)
+            Radians, or degrees with ``degrees=True``. Broadcast against the
+            batch shape of ``axis`` (one axis and many angles, many axes and one
+            angle, or any NumPy-broadcastable pair); the result has the
+            broadcast shape (``()`` for one axis and a scalar angle).
+
+        The dtype is NumPy's promotion of the two inputs' dtypes, integers
+        counting as float64: float32 with float32 stays float32.
 
         Raises
         ------
@@ -187,7 +193,8 @@ class SO3(LieGroup):
         axis = as_float_array(axis, "axes")
         angle = as_float_array(angle, "angles")
         if degrees:
-            angle = np.deg2rad(angle)
+            # np.deg2rad of a 0-d array is a NumPy scalar, which the core refuses
+            angle = np.asarray(np.deg2rad(angle))
         dt = result_dtype(axis.dtype, angle.dtype)
         q = _core.so3_from_axis_angle(axis.astype(dt, copy=False), angle.astype(dt, copy=False))
         return wrap(cls, q)
