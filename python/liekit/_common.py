@@ -21,8 +21,9 @@ def as_float_array(x, name: str, dtype=None) -> np.ndarray:
 
     Dtype rules: float64 and float32 are kept; float16 becomes float32; other
     real dtypes (integers, booleans, long double) become float64; with ``dtype``
-    given, that dtype is used. Complex, object and string input raise
-    ``TypeError`` naming ``name``.
+    given, that dtype is used. The byte order does not count: big-endian
+    float32 stays float32 (the result is always in native byte order). Complex,
+    object and string input raise ``TypeError`` naming ``name``.
     """
     try:
         a = np.asarray(x)
@@ -30,28 +31,37 @@ def as_float_array(x, name: str, dtype=None) -> np.ndarray:
         raise ValueError(f"{name}: cannot be read as an array of numbers ({e})") from None
     if dtype is not None:
         dt = np.dtype(dtype)
-    elif a.dtype in FLOAT_DTYPES:
-        dt = a.dtype
-    elif a.dtype.kind == "f" and a.dtype.itemsize < 4:
-        dt = np.dtype(np.float32)
-    elif a.dtype.kind in "biuf":
-        dt = np.dtype(np.float64)
     else:
-        raise TypeError(f"{name} must be real numbers, got an array of dtype {a.dtype}")
-    return np.asarray(a, dtype=dt.newbyteorder("="), order="C")
+        dt = _native(a.dtype)
+        if dt in FLOAT_DTYPES:
+            pass
+        elif dt.kind == "f" and dt.itemsize < 4:
+            dt = np.dtype(np.float32)
+        elif dt.kind in "biuf":
+            dt = np.dtype(np.float64)
+        else:
+            raise TypeError(f"{name} must be real numbers, got an array of dtype {a.dtype}")
+    return np.asarray(a, dtype=_native(dt), order="C")
+
+
+def _native(dt: np.dtype) -> np.dtype:
+    """``dt`` in native byte order (``>f4`` → float32); no-op for native dtypes."""
+    return dt if dt.isnative else dt.newbyteorder("=")
 
 
 def check_dtype(dtype) -> np.dtype:
-    """Validates a ``dtype=`` argument: float32 or float64 only."""
-    dt = np.dtype(dtype)
+    """Validates a ``dtype=`` argument: float32 or float64 only, of any byte
+    order (``">f4"`` means float32); returns the native-order dtype."""
+    dt = _native(np.dtype(dtype))
     if dt not in FLOAT_DTYPES:
-        raise TypeError(f"dtype must be float32 or float64, got {dt}")
+        raise TypeError(f"dtype must be float32 or float64, got {np.dtype(dtype)}")
     return dt
 
 
 def result_dtype(*dtypes) -> np.dtype:
-    """NumPy's promotion, restricted to the float types liekit computes in."""
-    dt = np.result_type(*dtypes)
+    """NumPy's promotion, restricted to the float types liekit computes in
+    (native byte order: ``">f4"`` promotes as float32)."""
+    dt = _native(np.result_type(*dtypes))
     if dt in FLOAT_DTYPES:
         return dt
     if dt.kind == "f" and dt.itemsize < 4:
