@@ -14,6 +14,7 @@ dtype's eps, measured from the exactly computed difference of the quaternions
 
 from __future__ import annotations
 
+import functools
 import itertools
 import warnings
 
@@ -25,6 +26,9 @@ from liekit import SO3, GimbalLockWarning
 
 _LOWER = ["".join(p) for p in itertools.product("xyz", repeat=3) if p[0] != p[1] != p[2]]
 SEQS = _LOWER + [s.upper() for s in _LOWER]
+#: The 1- and 2-axis sequences ``from_euler`` takes as scipy does (9 each way).
+_SHORT_LOWER = list("xyz") + ["".join(p) for p in itertools.permutations("xyz", 2)]
+SHORT_SEQS = _SHORT_LOWER + [s.upper() for s in _SHORT_LOWER]
 DTYPES = [np.float64, np.float32]
 EPS = {np.float64: float(np.finfo(np.float64).eps), np.float32: float(np.finfo(np.float32).eps)}
 #: Documented lock tolerances of ``as_euler`` (distance of the middle angle from lock).
@@ -82,10 +86,11 @@ def elemental_matrix(axis: int, t) -> np.ndarray:
 
 def hand_matrix(seq: str, angles) -> np.ndarray:
     """Extrinsic ``"abc"``: ``R_c(c) R_b(b) R_a(a)``;
-    intrinsic ``"ABC"``: ``R_A(a) R_B(b) R_C(c)``."""
+    intrinsic ``"ABC"``: ``R_A(a) R_B(b) R_C(c)``; the same for 1 or 2 axes
+    (``angles[..., n]`` turns about ``seq[n]``)."""
     angles = np.asarray(angles, np.float64)
     m = [elemental_matrix("xyz".index(ch), angles[..., n]) for n, ch in enumerate(seq.lower())]
-    return m[2] @ m[1] @ m[0] if seq.islower() else m[0] @ m[1] @ m[2]
+    return functools.reduce(np.matmul, m[::-1] if seq.islower() else m)
 
 
 def quat_matrix(q) -> np.ndarray:
@@ -515,21 +520,44 @@ def test_valid_sequences(seq):
         ("xyy", "two consecutive axes are equal"),
         ("XXY", "two consecutive axes are equal"),
         ("xyzz", "it has 4 characters"),
-        ("xy", "it has 2 characters"),
         ("", "it has 0 characters"),
         ("xYz", "it mixes lowercase and uppercase"),
         ("abc", "it has a letter other than x, y, z"),
         ("xyw", "it has a letter other than x, y, z"),
+        ("zz", "two consecutive axes are equal"),
+        ("YY", "two consecutive axes are equal"),
+        ("Xy", "it mixes lowercase and uppercase"),
+        ("xw", "it has a letter other than x, y, z"),
+        ("w", "it has a letter other than x, y, z"),
+        ("X ", "it has a letter other than x, y, z"),
     ],
 )
 def test_invalid_sequences(seq, why):
+    """Every sequence scipy's ``from_euler`` rejects (ValueError) is rejected,
+    naming the reason; ``from_euler`` takes 1 to 3 axes, ``as_euler`` only 3."""
     pattern = f"invalid Euler sequence {seq!r}: {why}".replace("'", '"')
-    with pytest.raises(ValueError, match=pattern):
-        SO3.from_euler(seq, [0.1, 0.2, 0.3])
+    with pytest.raises(ValueError):
+        Rotation.from_euler(seq, np.zeros(max(len(seq), 1)))
+    with pytest.raises(ValueError, match=pattern + "; expected 1 to 3 axis letters"):
+        SO3.from_euler(seq, np.zeros(max(len(seq), 1)))
+    if len(seq) != 3:  # as_euler checks the length first
+        pattern = f'invalid Euler sequence "{seq}": it has {len(seq)} characters; expected 3 axis'
     with pytest.raises(ValueError, match=pattern):
         SO3.identity().as_euler(seq)
     with pytest.raises(ValueError, match=pattern):
         SO3.identity().as_euler(seq, return_gimbal_lock=True)
+
+
+@pytest.mark.parametrize("seq", SHORT_SEQS)
+def test_as_euler_takes_three_axes_only(seq):
+    """scipy's ``as_euler`` has no 1- or 2-axis form (ValueError); neither has liekit's."""
+    with pytest.raises(ValueError, match="Expected 3 axes"):
+        Rotation.identity().as_euler(seq)
+    pattern = f'invalid Euler sequence "{seq}": it has {len(seq)} characters; expected 3 axis'
+    with pytest.raises(ValueError, match=pattern):
+        SO3.identity().as_euler(seq)
+    with pytest.raises(ValueError, match=pattern):
+        SO3.random(4, rng=0).as_euler(seq, return_gimbal_lock=True)
 
 
 def test_sequence_must_be_a_string():
@@ -560,3 +588,110 @@ def test_non_finite_angles(bad, dtype):
 def test_wrong_angle_shapes(shape):
     with pytest.raises(ValueError, match=r"angles must have shape \(\.\.\., 3\)"):
         SO3.from_euler("xyz", np.zeros(shape))
+
+
+# ----------------------------------------------------- 1- and 2-axis sequences
+
+
+@pytest.mark.parametrize("degrees", [False, True])
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", SHORT_SEQS)
+def test_short_sequences_match_scipy_and_hand_built(seq, dtype, degrees):
+    """``from_euler`` of a 1- or 2-axis sequence, a batch ``(N, len(seq))``,
+    against scipy and the product of elemental matrices."""
+    rng = np.random.default_rng(seed("short", seq, dtype, degrees))
+    rad = rng.uniform(-2 * np.pi, 2 * np.pi, (300, len(seq)))
+    angles = (np.rad2deg(rad) if degrees else rad).astype(dtype)
+    r = SO3.from_euler(seq, angles, degrees=degrees)
+    assert r.dtype == dtype and r.shape == (300,)
+    ref = Rotation.from_euler(seq, angles.astype(np.float64), degrees=degrees)
+    a64 = angles.astype(np.float64)
+    a64 = np.deg2rad(a64) if degrees else a64
+    atol = 4 * EPS[dtype]
+    m = r.as_matrix()
+    np.testing.assert_allclose(m, hand_matrix(seq, a64), rtol=0, atol=atol)
+    np.testing.assert_allclose(m, ref.as_matrix(), rtol=0, atol=atol)
+    # the degree-to-radian conversion rounds in the dtype, scipy's in float64
+    err = rot_err(ref.as_quat(), r.as_quat()) / EPS[dtype]
+    assert err.max() <= (4.0 if degrees else 3.0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", SHORT_SEQS)
+def test_short_sequences_are_products_of_elementals(seq, dtype):
+    """1 axis: the elemental rotation (``rx``, ``ry``, ``rz``); 2 axes
+    ``"ab"``: ``R_b(β) ∘ R_a(α)`` (extrinsic), ``"AB"``: ``R_A(α) ∘ R_B(β)``
+    (intrinsic), for a batch and for one rotation."""
+    elem = {"x": SO3.rx, "y": SO3.ry, "z": SO3.rz}
+    rng = np.random.default_rng(seed("elem", seq, dtype))
+    angles = rng.uniform(-2 * np.pi, 2 * np.pi, (200, len(seq))).astype(dtype)
+    rs = [elem[ch](angles[:, n]) for n, ch in enumerate(seq.lower())]
+    ref = rs[0] if len(seq) == 1 else (rs[1] @ rs[0] if seq.islower() else rs[0] @ rs[1])
+    r = SO3.from_euler(seq, angles)
+    assert r.dtype == ref.dtype == dtype
+    assert (rot_err(ref.as_quat(), r.as_quat()) <= 2 * EPS[dtype]).all()
+    one = SO3.from_euler(seq, angles[7])
+    assert one.shape == () and one.dtype == dtype
+    assert rot_err(ref[7].as_quat(), one.as_quat()) <= 2 * EPS[dtype]
+
+
+#: Angle shapes tried with every sequence length; scipy decides which are valid.
+ANGLE_SHAPES = [(), (1,), (2,), (3,), (1, 1), (4, 1), (1, 2), (4, 2), (4, 3), (2, 3, 1)]
+ANGLE_SHAPES += [(2, 3, 2), (2, 3, 3), (0,), (0, 1), (0, 2), (0, 3), (2, 0), (2, 4)]
+
+
+@pytest.mark.parametrize("degrees", [False, True])
+@pytest.mark.parametrize("shape", ANGLE_SHAPES)
+@pytest.mark.parametrize("seq", ["z", "X", "zy", "XY", "xyz", "ZXZ"])
+def test_angle_shapes_as_scipy(seq, shape, degrees):
+    """The result shape is scipy's (``atleast_1d(angles).shape[:-1]``, the last
+    axis of length ``len(seq)``): a scalar only for one axis, ``(1,)`` one
+    rotation, ``(N, 1)`` N rotations; whatever scipy rejects raises ValueError."""
+    rng = np.random.default_rng(seed("shapes", seq, shape))
+    angles = rng.uniform(-3, 3, shape)
+    try:
+        ref = Rotation.from_euler(seq, angles, degrees=degrees)
+    except ValueError:
+        n = len(seq)
+        with pytest.raises(ValueError, match=rf"angles must have shape \(\.\.\., {n}\)"):
+            SO3.from_euler(seq, angles, degrees=degrees)
+        return
+    r = SO3.from_euler(seq, angles, degrees=degrees)
+    assert r.shape == ref.as_quat().shape[:-1]
+    assert (rot_err(ref.as_quat(), r.as_quat()) <= 4 * EPS[np.float64]).all()
+
+
+def test_short_sequence_inputs():
+    """Python scalars and lists, integers (float64), float32 (kept), degrees."""
+    r = SO3.from_euler("z", 90, degrees=True)
+    assert r.shape == () and r.dtype == np.float64
+    np.testing.assert_allclose(r.as_matrix(), [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-15)
+    assert SO3.from_euler("Y", [1]).shape == ()
+    assert SO3.from_euler("x", [[1], [2], [3]]).shape == (3,)
+    assert SO3.from_euler("zy", [1, 2]).dtype == np.float64
+    for deg in [False, True]:
+        assert SO3.from_euler("x", np.float32(0.5), degrees=deg).dtype == np.float32
+        assert SO3.from_euler("xz", np.ones((2, 2), np.float32), degrees=deg).dtype == np.float32
+        assert SO3.from_euler("XZ", np.ones((2, 2), ">f4"), degrees=deg).dtype == np.float32
+    strided = np.arange(12.0).reshape(3, 4)[:, ::2]  # (3, 2), not C-contiguous
+    np.testing.assert_array_equal(
+        SO3.from_euler("ZX", strided).as_quat(),
+        SO3.from_euler("ZX", np.ascontiguousarray(strided)).as_quat(),
+    )
+    with pytest.raises(ValueError, match=r"angles must have shape \(\.\.\., 1\)"):
+        SO3.from_euler("z", [0.1, 0.2])  # scipy >= 1.17: (N, 1) for N rotations
+    with pytest.raises(ValueError, match=r"angles must have shape \(\.\.\., 2\)"):
+        SO3.from_euler("zy", 0.1)
+    with pytest.raises(TypeError, match="real numbers"):
+        SO3.from_euler("zy", [1j, 0])
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+@pytest.mark.parametrize("seq", ["x", "ZY"])
+def test_short_sequence_non_finite_angles(seq, bad):
+    a = np.zeros((3, len(seq)))
+    a[1, -1] = bad
+    with pytest.raises(ValueError, match=r"angles at index \(1,\) has a NaN or infinite"):
+        SO3.from_euler(seq, a)
+    with pytest.raises(ValueError, match="angles has a NaN or infinite"):
+        SO3.from_euler(seq, a[1], degrees=True)

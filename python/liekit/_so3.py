@@ -41,6 +41,27 @@ def _check_seq(seq) -> None:
         raise TypeError(f"seq must be a string such as 'xyz' or 'ZYX', got {type(seq).__name__}")
 
 
+def _euler_seq_problem(seq: str) -> str | None:
+    """Why ``seq`` is not a ``from_euler`` sequence (1 to 3 axis letters), or
+    ``None``. The reasons and their order are the core's (``EulerSeq::parse``),
+    which checks the 3-axis sequences of both directions."""
+    if not 1 <= len(seq) <= 3:
+        why = f"it has {len(seq)} characters"
+    elif not (set(seq) <= set("xyz") or set(seq) <= set("XYZ")):
+        mixed = set(seq) <= set("xyzXYZ")
+        why = "it mixes lowercase and uppercase" if mixed else "it has a letter other than x, y, z"
+    elif any(seq[i] == seq[i + 1] for i in range(len(seq) - 1)):
+        why = "two consecutive axes are equal"
+    else:
+        return None
+    quoted = '"' + seq.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return (
+        f"invalid Euler sequence {quoted}: {why}; expected 1 to 3 axis letters, all "
+        'lowercase (extrinsic, e.g. "xyz") or all uppercase (intrinsic, e.g. "ZYX"), '
+        "with no two consecutive axes equal"
+    )
+
+
 class SO3(LieGroup):
     """A batch of rotations of 3-space, of any batch shape.
 
@@ -203,26 +224,83 @@ class SO3(LieGroup):
     def from_euler(cls, seq: str, angles, degrees: bool = False) -> SO3:
         """Rotations from Euler angles, scipy's conventions.
 
-        ``seq`` is three axis letters: lowercase = extrinsic (fixed axes),
-        uppercase = intrinsic (moving axes); consecutive axes differ (12
-        sequences each way). Angles are in sequence order:
-        ``from_euler("xyz", [a, b, g]) = Rz(g) Ry(b) Rx(a)`` (seed eq. 4) and
-        ``from_euler("XYZ", [a, b, g]) = Rx(a) Ry(b) Rz(g)``.
+        ``seq`` is one to three axis letters: lowercase = extrinsic (fixed
+        axes), uppercase = intrinsic (moving axes), never mixed; consecutive
+        axes differ (so ``"xyx"`` is allowed, ``"xxy"`` and ``"zz"`` are not).
+        Angles are in sequence order, ``angles[..., n]`` turning about
+        ``seq[n]``: ``from_euler("xyz", [a, b, g]) = Rz(g) Ry(b) Rx(a)`` (the
+        tutorial '3D rotation and Lie group' (MathematicalRobotics), eq. 4) and
+        ``from_euler("XYZ", [a, b, g]) = Rx(a) Ry(b) Rz(g)``; for two axes
+        ``from_euler("xy", [a, b]) = Ry(b) Rx(a)`` and
+        ``from_euler("XY", [a, b]) = Rx(a) Ry(b)``; one axis is the elemental
+        rotation (:meth:`rx`, :meth:`ry`, :meth:`rz`). A 1- or 2-axis sequence
+        is the 3-axis one completed with zero angles (exactly the identity).
 
         Parameters
         ----------
         seq : str
-        angles : array_like, shape (..., 3)
+        angles : float or array_like, shape (..., len(seq))
+            Radians, or degrees with ``degrees=True``. The last axis holds one
+            angle per letter of ``seq``; the batch shape is
+            ``np.atleast_1d(angles).shape[:-1]``, as in scipy ≥ 1.17:
+
+            - 3 axes: ``(3,)`` one rotation, ``(N, 3)`` N rotations, ``(..., 3)``;
+            - 2 axes: ``(2,)`` one rotation, ``(N, 2)`` N rotations, ``(..., 2)``;
+            - 1 axis: a scalar or ``(1,)`` one rotation, ``(N, 1)`` N rotations,
+              ``(..., 1)``. A flat ``(N,)`` with N > 1 raises; use
+              ``angles[:, None]`` or :meth:`rx`/:meth:`ry`/:meth:`rz`, which
+              take angles of any shape.
+
+            float32 stays float32; integers become float64.
 
         Raises
         ------
         ValueError
-            Unknown sequence, wrong shape, non-finite angles.
+            Unknown sequence, wrong shape, non-finite angles (naming the index
+            of the first bad element).
+        TypeError
+            ``seq`` not a string; complex or non-numeric angles.
         """
         _check_seq(seq)
+        if len(seq) != 3:
+            return cls._from_short_euler(seq, angles, degrees)
         if degrees:
             angles = np.deg2rad(as_float_array(angles, "angles"))
-        return wrap(cls, call(lambda a: _core.so3_from_euler(seq, a), "angles", angles))
+        try:
+            q = call(lambda a: _core.so3_from_euler(seq, a), "angles", angles)
+        except ValueError:
+            problem = _euler_seq_problem(seq)  # the core's message says "3 axis letters"
+            if problem is not None:
+                raise ValueError(problem) from None
+            raise
+        return wrap(cls, q)
+
+    @classmethod
+    def _from_short_euler(cls, seq: str, angles, degrees: bool) -> SO3:
+        """:meth:`from_euler` for 1 or 2 axes (other lengths raise): the
+        sequence is completed with the remaining axes and zero angles, which
+        the 3-axis kernel turns into exact identity factors (cos 0 = 1,
+        sin 0 = 0), so the result is the 1- or 2-axis product."""
+        problem = _euler_seq_problem(seq)
+        if problem is not None:
+            raise ValueError(problem)
+        n = len(seq)
+        a = as_float_array(angles, "angles")
+        if a.ndim == 0 and n == 1:
+            a = a.reshape(1)
+        if a.ndim == 0 or a.shape[-1] != n:
+            hint = " (or be a scalar; N rotations: shape (N, 1))" if n == 1 else ""
+            raise ValueError(
+                f"angles must have shape (..., {n}){hint} for the {n}-axis sequence "
+                f"{seq!r}, got {a.shape}"
+            )
+        if degrees:
+            a = np.deg2rad(a)
+        rest = "".join(ch for ch in "xyz" if ch not in seq.lower())
+        full = seq + (rest if seq.islower() else rest.upper())
+        padded = np.zeros(a.shape[:-1] + (3,), a.dtype)
+        padded[..., :n] = a
+        return wrap(cls, _core.so3_from_euler(full, padded))
 
     @classmethod
     def _elemental(cls, axis: int, angle, degrees: bool) -> SO3:
