@@ -468,3 +468,27 @@ def test_bad_out_arrays_raise():
     q = np.ones((1, 3))
     with pytest.raises(ValueError):
         r.act(q, out=q)
+
+
+def test_log_and_as_matrix_come_from_the_base_for_every_non_fast_case():
+    """SO3 has no copies of the base's ``_log_py``/``_as_matrix_py`` (nor unused
+    kernel aliases); the base's versions serve float32, batches, ``out=`` and
+    Jacobians with the SO3 kernels."""
+    import liekit._so3 as mod
+    from liekit import _core
+    from liekit._base import LieGroup
+
+    assert "_log_py" not in SO3.__dict__ and "_as_matrix_py" not in SO3.__dict__
+    assert SO3._log_py is LieGroup._log_py and SO3._as_matrix_py is LieGroup._as_matrix_py
+    assert not hasattr(mod, "_exp")
+    for dtype in DTYPES:
+        for r in [SO3.random((), rng=40, dtype=dtype), SO3.random((2, 3), rng=41, dtype=dtype)]:
+            np.testing.assert_array_equal(r.log(), _core.so3_log(r.params))
+            np.testing.assert_array_equal(r.as_matrix(), _core.so3_as_matrix(r.params))
+            w, j = r.log(jacobians=True)
+            np.testing.assert_array_equal(j, _core.so3_right_jacobian_inv(w))
+            assert j.shape == r.shape + (3, 3) and j.dtype == dtype
+            buf = np.empty(r.shape + (3,), dtype)
+            assert r.log(out=buf) is buf and np.array_equal(buf, w)
+            m = np.empty(r.shape + (3, 3), dtype)
+            assert r.as_matrix(out=m) is m and np.array_equal(m, r.as_matrix())

@@ -24,7 +24,6 @@ from ._common import (
 
 __all__ = ["SO3", "GimbalLockWarning"]
 
-_exp = _core.so3_exp
 _from_quat = _core.so3_from_quat
 
 _SCALAR_FIRST = [3, 0, 1, 2]  # [x, y, z, w] -> [w, x, y, z]
@@ -75,6 +74,12 @@ class SO3(LieGroup):
     Build one with a constructor (:meth:`from_quat`, :meth:`from_matrix`,
     :meth:`exp`, :meth:`from_euler`, :meth:`rx`, :meth:`random`, …);
     ``SO3(q)`` is :meth:`from_quat`.
+
+    ``log`` and ``as_matrix`` come from the shared base; for SO3 they are
+    :meth:`as_rotvec` (principal rotation vectors, through the quaternion) and
+    ``R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²``, which equals
+    ``I + 2w[v]× + 2[v]×²`` for a unit ``q`` but is blind to the rounding of
+    the stored norm.
 
     Examples
     --------
@@ -376,31 +381,16 @@ class SO3(LieGroup):
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
-    def _as_matrix_py(self, out=None) -> np.ndarray:
-        """Rotation matrices, shape ``(..., 3, 3)``:
-        ``R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²`` (= ``I + 2w[v]× + 2[v]×²`` for
-        a unit ``q``, but blind to the stored norm's rounding). ``out``: an
-        optional C-contiguous ``(..., 3, 3)`` array of the dtype to fill."""
-        if out is None:
-            return _core.so3_as_matrix(self._q)
-        return _core.so3_as_matrix(self._q, out)
-
-    def _log_py(self, jacobians: bool = False, out=None):
-        """The logarithm map ``SO(3) → so(3)``: rotation vectors ``(..., 3)``
-        (with ``jacobians=True``: ``(ω, J_r⁻¹(ω))``).
-
-        Principal value (angle in ``[0, π]``). Seed eqs. 12–14 (arccos of the
-        trace) lose accuracy near 0 and π and divide 0 by 0 at both ends;
-        liekit goes through the quaternion instead: ``θ = 2 atan2(‖v‖, |w|)``,
-        ``ω = sign(w) θ v/‖v‖`` with a series for small ``‖v‖``. At θ = π exactly
-        either sign is correct; the stored quaternion's sign picks one.
-        """
-        w = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
-        return (w, _core.so3_right_jacobian_inv(w)) if jacobians else w
-
     def as_rotvec(self, degrees: bool = False, out=None) -> np.ndarray:
         """Rotation vectors ``(..., 3)``; the same as :meth:`log` (radians), or
-        degrees with ``degrees=True``; ``out`` as in :meth:`log`."""
+        degrees with ``degrees=True``; ``out`` as in :meth:`log`.
+
+        Principal value (angle in ``[0, π]``), computed from the quaternion:
+        ``θ = 2 atan2(‖v‖, |w|)``, ``ω = sign(w) θ v/‖v‖`` with a series for
+        small ``‖v‖``. (The tutorial's eqs. 12–14, the arccos of the trace, lose
+        accuracy near 0 and π and divide 0 by 0 at both ends.) At θ = π
+        exactly either sign is correct; the stored quaternion's sign picks one.
+        """
         v = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
 
