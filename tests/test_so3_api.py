@@ -492,3 +492,25 @@ def test_log_and_as_matrix_come_from_the_base_for_every_non_fast_case():
             assert r.log(out=buf) is buf and np.array_equal(buf, w)
             m = np.empty(r.shape + (3, 3), dtype)
             assert r.as_matrix(out=m) is m and np.array_equal(m, r.as_matrix())
+
+
+def test_docs_name_the_tutorial_not_the_seed():
+    """Users do not have "the seed": equation references name the tutorial
+    (``seed`` stays only where it means an RNG seed or a file name)."""
+    import pathlib
+    import re
+
+    import liekit._so3 as mod
+
+    tutorial = "the tutorial '3D rotation and Lie group' (MathematicalRobotics), eq"
+    docs = [mod.__doc__ or ""] + [getattr(SO3, k).__doc__ or "" for k in SO3.__dict__]
+    so3_md = pathlib.Path(__file__).parent.parent / "docs" / "so3.md"
+    docs.append(so3_md.read_text(encoding="utf-8"))
+    for text in docs:
+        for line in text.splitlines():
+            rest = re.sub(r"int seed|test_seed\.py", "", line)
+            assert not re.search(r"\bseed\b", rest, re.IGNORECASE), line
+    flat = [" ".join(d.split()) for d in docs]
+    for name, eq in [("rx", 1), ("ry", 2), ("rz", 3), ("from_rotvec", 10), ("from_euler", 4)]:
+        assert f"{tutorial}. {eq}" in " ".join(getattr(SO3, name).__doc__.split()), name
+    assert '"3D rotation and Lie group" (MathematicalRobotics)' in flat[-1]

@@ -176,8 +176,9 @@ class SO3(LieGroup):
     def from_rotvec(cls, rotvec, degrees: bool = False) -> SO3:
         """Rotations from rotation vectors ``ω = θ u`` (the exponential map).
 
-        ``Exp(ω) = I + sin θ [u]× + (1 − cos θ) [u]×²`` (Rodrigues, seed eq. 10),
-        computed as the quaternion ``[sin(θ/2) u, cos(θ/2)]`` with a series for
+        ``Exp(ω) = I + sin θ [u]× + (1 − cos θ) [u]×²`` (Rodrigues; the tutorial
+        '3D rotation and Lie group' (MathematicalRobotics), eq. 10), computed as
+        the quaternion ``[sin(θ/2) u, cos(θ/2)]`` with a series for
         ``θ < ε^¼``. Exact at θ = 0 and for tiny θ.
 
         Parameters
@@ -315,18 +316,21 @@ class SO3(LieGroup):
 
     @classmethod
     def rx(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about x (seed eq. 1): ``[[1, 0, 0], [0, c, −s], [0, s, c]]``.
-        ``angle`` of any shape gives a batch of that shape."""
+        """Rotations about x (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 1): ``[[1, 0, 0], [0, c, −s], [0, s, c]]``. ``angle`` of any shape gives
+        a batch of that shape."""
         return cls._elemental(0, angle, degrees)
 
     @classmethod
     def ry(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about y (seed eq. 2): ``[[c, 0, s], [0, 1, 0], [−s, 0, c]]``."""
+        """Rotations about y (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 2): ``[[c, 0, s], [0, 1, 0], [−s, 0, c]]``."""
         return cls._elemental(1, angle, degrees)
 
     @classmethod
     def rz(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about z (seed eq. 3): ``[[c, −s, 0], [s, c, 0], [0, 0, 1]]``."""
+        """Rotations about z (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 3): ``[[c, −s, 0], [s, c, 0], [0, 0, 1]]``."""
         return cls._elemental(2, angle, degrees)
 
     @classmethod
@@ -387,9 +391,10 @@ class SO3(LieGroup):
 
         Principal value (angle in ``[0, π]``), computed from the quaternion:
         ``θ = 2 atan2(‖v‖, |w|)``, ``ω = sign(w) θ v/‖v‖`` with a series for
-        small ``‖v‖``. (The tutorial's eqs. 12–14, the arccos of the trace, lose
-        accuracy near 0 and π and divide 0 by 0 at both ends.) At θ = π
-        exactly either sign is correct; the stored quaternion's sign picks one.
+        small ``‖v‖``. (The arccos of the trace of the tutorial '3D rotation and
+        Lie group' (MathematicalRobotics), eqs. 12–14, loses accuracy near 0 and
+        π and divides 0 by 0 at both ends.) At θ = π exactly either sign is
+        correct; the stored quaternion's sign picks one.
         """
         v = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
