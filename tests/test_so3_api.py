@@ -514,3 +514,14 @@ def test_docs_name_the_tutorial_not_the_seed():
     for name, eq in [("rx", 1), ("ry", 2), ("rz", 3), ("from_rotvec", 10), ("from_euler", 4)]:
         assert f"{tutorial}. {eq}" in " ".join(getattr(SO3, name).__doc__.split()), name
     assert '"3D rotation and Lie group" (MathematicalRobotics)' in flat[-1]
+
+
+def test_docstring_examples_run():
+    """The ``Examples`` sections of liekit._so3 (the class, from_euler's short
+    sequences) are doctests and pass."""
+    import doctest
+
+    import liekit._so3 as mod
+
+    result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 10 and result.failed == 0

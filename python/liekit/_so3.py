@@ -66,7 +66,14 @@ class SO3(LieGroup):
 
     An ``SO3`` of shape ``()`` is one rotation; of shape ``(N,)``, ``(N, M)``, …
     a batch. It holds unit quaternions ``[x, y, z, w]`` (Hamilton, scalar last)
-    of shape ``shape + (4,)``, float64 or float32; every result keeps that dtype.
+    of shape ``shape + (4,)``, float64 or float32 (native byte order); results
+    keep that dtype, and an operation with a second array or batch returns
+    NumPy's promotion of both (float32 with float64 or integers gives float64).
+    ``@``, ``inverse``, ``log``, ``as_matrix``, ``act``, ``exp`` and
+    ``from_quat`` run in compiled code without a Python frame for one element
+    and for batches, float64 and float32 alike; Python code runs only to
+    coerce other input, for options such as Jacobians or ``scalar_first``,
+    and to report errors.
     Rotations are active: ``R.act(v)`` rotates the vector ``v``, and
     ``(a @ b).act(v) == a.act(b.act(v))``. Binary operations broadcast the batch
     shapes with NumPy's rules.
@@ -120,7 +127,8 @@ class SO3(LieGroup):
         ----------
         quat : array_like, shape (..., 4)
             ``[x, y, z, w]``, or ``[w, x, y, z]`` with ``scalar_first=True``.
-            float32 stays float32; integers become float64.
+            float32 stays float32 (of either byte order); float16 becomes
+            float32, integers float64.
 
         Raises
         ------
@@ -266,6 +274,19 @@ class SO3(LieGroup):
             of the first bad element).
         TypeError
             ``seq`` not a string; complex or non-numeric angles.
+
+        Examples
+        --------
+        >>> import numpy as np, liekit
+        >>> liekit.SO3.from_euler("z", 90, degrees=True).shape
+        ()
+        >>> liekit.SO3.from_euler("z", [[10], [20], [30]], degrees=True).shape
+        (3,)
+        >>> liekit.SO3.from_euler("ZY", np.zeros((2, 5, 2))).shape
+        (2, 5)
+        >>> r = liekit.SO3.from_euler("xy", [0.3, 0.4])  # Ry(0.4) Rx(0.3)
+        >>> bool(r.isclose(liekit.SO3.ry(0.4) @ liekit.SO3.rx(0.3)))
+        True
         """
         _check_seq(seq)
         if len(seq) != 3:
@@ -346,6 +367,7 @@ class SO3(LieGroup):
         shape : int or tuple of int
         rng : numpy.random.Generator, int seed or None
         dtype : float64 or float32
+            Either byte order (``">f4"`` is float32); the result is native.
         """
         shape = normalize_shape(shape)
         dt = check_dtype(dtype)
@@ -425,7 +447,8 @@ class SO3(LieGroup):
         Parameters
         ----------
         seq : str
-            As in :meth:`from_euler`.
+            Three axis letters, as in :meth:`from_euler` (``as_euler`` has no
+            1- or 2-axis form, as scipy's: ``ValueError``).
         degrees : bool
         return_gimbal_lock : bool
             Also return a boolean mask ``(...)``: elements whose middle angle is
