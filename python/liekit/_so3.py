@@ -69,14 +69,15 @@ class SO3(LieGroup):
     of shape ``shape + (4,)``, float64 or float32 (native byte order); results
     keep that dtype, and an operation with a second array or batch returns
     NumPy's promotion of both (float32 with float64 or integers gives float64).
+    Rotations are active: ``R.act(v)`` rotates the vector ``v``, and
+    ``(a @ b).act(v) == a.act(b.act(v))``. Binary operations broadcast the batch
+    shapes with NumPy's rules.
+
     ``@``, ``inverse``, ``log``, ``as_matrix``, ``act``, ``exp`` and
     ``from_quat`` run in compiled code without a Python frame for one element
     and for batches, float64 and float32 alike; Python code runs only to
     coerce other input, for options such as Jacobians or ``scalar_first``,
     and to report errors.
-    Rotations are active: ``R.act(v)`` rotates the vector ``v``, and
-    ``(a @ b).act(v) == a.act(b.act(v))``. Binary operations broadcast the batch
-    shapes with NumPy's rules.
 
     Build one with a constructor (:meth:`from_quat`, :meth:`from_matrix`,
     :meth:`exp`, :meth:`from_euler`, :meth:`rx`, :meth:`random`, …);
