@@ -190,6 +190,60 @@ def test_axis_angle():
         SO3.from_axis_angle([[1, 0, 0], [0, 0, 0]], 1.0)
 
 
+@pytest.mark.parametrize("degrees", [False, True])
+def test_axis_angle_scalar_angle_and_broadcasting(degrees):
+    """A scalar angle (0-d after the degree conversion too) gives shape (); one
+    angle broadcasts over many axes and one axis over many angles."""
+    unit = np.rad2deg(1.0) if degrees else 1.0
+    z = [0, 0, 1]
+    one = SO3.from_axis_angle(z, 0.5 * unit, degrees=degrees)
+    assert one.shape == () and one.dtype == np.float64
+    assert np.allclose(one.as_matrix(), rodrigues([0, 0, 0.5]), atol=1e-15)
+    for angle in [90, np.float64(90.0), np.array(90.0), np.float32(90.0)]:
+        r = SO3.from_axis_angle(z, angle * (1.0 if degrees else np.pi / 180), degrees=degrees)
+        assert r.shape == ()
+        assert np.allclose(r.as_matrix(), rodrigues([0, 0, np.pi / 2]), atol=1e-6)
+    axes = np.array([[1.0, 0, 0], [0, 2.0, 0], [0, 0, 3.0], [1.0, 1, 1]])
+    many_axes = SO3.from_axis_angle(axes, 0.7 * unit, degrees=degrees)
+    assert many_axes.shape == (4,)
+    u = axes / np.linalg.norm(axes, axis=-1, keepdims=True)
+    for k in range(4):
+        assert np.allclose(many_axes.as_matrix()[k], rodrigues(0.7 * u[k]), atol=1e-15)
+    angles = np.array([[0.1, 0.2, 0.3], [-1.0, 2.0, 3.0]])
+    many_angles = SO3.from_axis_angle([1, 1, 1], angles * unit, degrees=degrees)
+    assert many_angles.shape == (2, 3)
+    assert np.allclose(many_angles.magnitude(), np.abs(angles), atol=1e-15)
+    grid = SO3.from_axis_angle(axes[:, None, :], angles[1] * unit, degrees=degrees)
+    assert grid.shape == (4, 3)
+    assert np.allclose(grid.as_matrix()[3, 2], rodrigues(3.0 * u[3]), atol=1e-14)
+    with pytest.raises(ValueError):
+        SO3.from_axis_angle(axes, np.ones(3), degrees=degrees)
+
+
+@pytest.mark.parametrize("degrees", [False, True])
+@pytest.mark.parametrize(
+    ("axis_dtype", "angle_dtype", "expected"),
+    [
+        (np.float32, np.float32, np.float32),
+        (np.float64, np.float64, np.float64),
+        (np.float32, np.float64, np.float64),
+        (np.float64, np.float32, np.float64),
+        (np.int64, np.float32, np.float64),
+        (np.float32, np.int64, np.float64),
+        (np.int64, np.int64, np.float64),
+    ],
+)
+def test_axis_angle_dtypes(axis_dtype, angle_dtype, expected, degrees):
+    """NumPy's promotion of the two dtypes (integers count as float64), for a
+    scalar angle and for batches."""
+    axis = np.array([0, 0, 2], axis_dtype)
+    for angle in [np.array(1, angle_dtype), np.array([1, 2], angle_dtype)]:
+        r = SO3.from_axis_angle(axis, angle, degrees=degrees)
+        assert r.dtype == expected and r.shape == angle.shape
+        ref = np.deg2rad(angle.astype(np.float64)) if degrees else angle.astype(np.float64)
+        assert np.allclose(r.magnitude(), ref, atol=8 * np.finfo(expected).eps)
+
+
 def test_elementals_take_any_shape():
     a = np.linspace(-3, 3, 6).reshape(2, 3)
     for f, k in [(SO3.rx, 0), (SO3.ry, 1), (SO3.rz, 2)]:
@@ -414,3 +468,60 @@ def test_bad_out_arrays_raise():
     q = np.ones((1, 3))
     with pytest.raises(ValueError):
         r.act(q, out=q)
+
+
+def test_log_and_as_matrix_come_from_the_base_for_every_non_fast_case():
+    """SO3 has no copies of the base's ``_log_py``/``_as_matrix_py`` (nor unused
+    kernel aliases); the base's versions serve float32, batches, ``out=`` and
+    Jacobians with the SO3 kernels."""
+    import liekit._so3 as mod
+    from liekit import _core
+    from liekit._base import LieGroup
+
+    assert "_log_py" not in SO3.__dict__ and "_as_matrix_py" not in SO3.__dict__
+    assert SO3._log_py is LieGroup._log_py and SO3._as_matrix_py is LieGroup._as_matrix_py
+    assert not hasattr(mod, "_exp")
+    for dtype in DTYPES:
+        for r in [SO3.random((), rng=40, dtype=dtype), SO3.random((2, 3), rng=41, dtype=dtype)]:
+            np.testing.assert_array_equal(r.log(), _core.so3_log(r.params))
+            np.testing.assert_array_equal(r.as_matrix(), _core.so3_as_matrix(r.params))
+            w, j = r.log(jacobians=True)
+            np.testing.assert_array_equal(j, _core.so3_right_jacobian_inv(w))
+            assert j.shape == r.shape + (3, 3) and j.dtype == dtype
+            buf = np.empty(r.shape + (3,), dtype)
+            assert r.log(out=buf) is buf and np.array_equal(buf, w)
+            m = np.empty(r.shape + (3, 3), dtype)
+            assert r.as_matrix(out=m) is m and np.array_equal(m, r.as_matrix())
+
+
+def test_docs_name_the_tutorial_not_the_seed():
+    """Users do not have "the seed": equation references name the tutorial
+    (``seed`` stays only where it means an RNG seed or a file name)."""
+    import pathlib
+    import re
+
+    import liekit._so3 as mod
+
+    tutorial = "the tutorial '3D rotation and Lie group' (MathematicalRobotics), eq"
+    docs = [mod.__doc__ or ""] + [getattr(SO3, k).__doc__ or "" for k in SO3.__dict__]
+    so3_md = pathlib.Path(__file__).parent.parent / "docs" / "so3.md"
+    docs.append(so3_md.read_text(encoding="utf-8"))
+    for text in docs:
+        for line in text.splitlines():
+            rest = re.sub(r"int seed|test_seed\.py", "", line)
+            assert not re.search(r"\bseed\b", rest, re.IGNORECASE), line
+    flat = [" ".join(d.split()) for d in docs]
+    for name, eq in [("rx", 1), ("ry", 2), ("rz", 3), ("from_rotvec", 10), ("from_euler", 4)]:
+        assert f"{tutorial}. {eq}" in " ".join(getattr(SO3, name).__doc__.split()), name
+    assert '"3D rotation and Lie group" (MathematicalRobotics)' in flat[-1]
+
+
+def test_docstring_examples_run():
+    """The ``Examples`` sections of liekit._so3 (the class, from_euler's short
+    sequences) are doctests and pass."""
+    import doctest
+
+    import liekit._so3 as mod
+
+    result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 10 and result.failed == 0

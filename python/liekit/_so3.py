@@ -24,7 +24,6 @@ from ._common import (
 
 __all__ = ["SO3", "GimbalLockWarning"]
 
-_exp = _core.so3_exp
 _from_quat = _core.so3_from_quat
 
 _SCALAR_FIRST = [3, 0, 1, 2]  # [x, y, z, w] -> [w, x, y, z]
@@ -41,19 +40,54 @@ def _check_seq(seq) -> None:
         raise TypeError(f"seq must be a string such as 'xyz' or 'ZYX', got {type(seq).__name__}")
 
 
+def _euler_seq_problem(seq: str) -> str | None:
+    """Why ``seq`` is not a ``from_euler`` sequence (1 to 3 axis letters), or
+    ``None``. The reasons and their order are the core's (``EulerSeq::parse``),
+    which checks the 3-axis sequences of both directions."""
+    if not 1 <= len(seq) <= 3:
+        why = f"it has {len(seq)} characters"
+    elif not (set(seq) <= set("xyz") or set(seq) <= set("XYZ")):
+        mixed = set(seq) <= set("xyzXYZ")
+        why = "it mixes lowercase and uppercase" if mixed else "it has a letter other than x, y, z"
+    elif any(seq[i] == seq[i + 1] for i in range(len(seq) - 1)):
+        why = "two consecutive axes are equal"
+    else:
+        return None
+    quoted = '"' + seq.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return (
+        f"invalid Euler sequence {quoted}: {why}; expected 1 to 3 axis letters, all "
+        'lowercase (extrinsic, e.g. "xyz") or all uppercase (intrinsic, e.g. "ZYX"), '
+        "with no two consecutive axes equal"
+    )
+
+
 class SO3(LieGroup):
     """A batch of rotations of 3-space, of any batch shape.
 
     An ``SO3`` of shape ``()`` is one rotation; of shape ``(N,)``, ``(N, M)``, …
     a batch. It holds unit quaternions ``[x, y, z, w]`` (Hamilton, scalar last)
-    of shape ``shape + (4,)``, float64 or float32; every result keeps that dtype.
+    of shape ``shape + (4,)``, float64 or float32 (native byte order); results
+    keep that dtype, and an operation with a second array or batch returns
+    NumPy's promotion of both (float32 with float64 or integers gives float64).
     Rotations are active: ``R.act(v)`` rotates the vector ``v``, and
     ``(a @ b).act(v) == a.act(b.act(v))``. Binary operations broadcast the batch
     shapes with NumPy's rules.
 
+    ``@``, ``inverse``, ``log``, ``as_matrix``, ``act``, ``exp`` and
+    ``from_quat`` run in compiled code without a Python frame for one element
+    and for batches, float64 and float32 alike; Python code runs only to
+    coerce other input, for options such as Jacobians or ``scalar_first``,
+    and to report errors.
+
     Build one with a constructor (:meth:`from_quat`, :meth:`from_matrix`,
     :meth:`exp`, :meth:`from_euler`, :meth:`rx`, :meth:`random`, …);
     ``SO3(q)`` is :meth:`from_quat`.
+
+    ``log`` and ``as_matrix`` come from the shared base; for SO3 they are
+    :meth:`as_rotvec` (principal rotation vectors, through the quaternion) and
+    ``R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²``, which equals
+    ``I + 2w[v]× + 2[v]×²`` for a unit ``q`` but is blind to the rounding of
+    the stored norm.
 
     Examples
     --------
@@ -94,7 +128,8 @@ class SO3(LieGroup):
         ----------
         quat : array_like, shape (..., 4)
             ``[x, y, z, w]``, or ``[w, x, y, z]`` with ``scalar_first=True``.
-            float32 stays float32; integers become float64.
+            float32 stays float32 (of either byte order); float16 becomes
+            float32, integers float64.
 
         Raises
         ------
@@ -150,8 +185,9 @@ class SO3(LieGroup):
     def from_rotvec(cls, rotvec, degrees: bool = False) -> SO3:
         """Rotations from rotation vectors ``ω = θ u`` (the exponential map).
 
-        ``Exp(ω) = I + sin θ [u]× + (1 − cos θ) [u]×²`` (Rodrigues, seed eq. 10),
-        computed as the quaternion ``[sin(θ/2) u, cos(θ/2)]`` with a series for
+        ``Exp(ω) = I + sin θ [u]× + (1 − cos θ) [u]×²`` (Rodrigues; the tutorial
+        '3D rotation and Lie group' (MathematicalRobotics), eq. 10), computed as
+        the quaternion ``[sin(θ/2) u, cos(θ/2)]`` with a series for
         ``θ < ε^¼``. Exact at θ = 0 and for tiny θ.
 
         Parameters
@@ -176,8 +212,14 @@ class SO3(LieGroup):
         ----------
         axis : array_like, shape (..., 3)
             Any non-zero norm (normalized here).
-        angle : array_like, shape (...)
-            Broadcast against the batch shape of ``axis``.
+        angle : float or array_like, shape (...)
+            Radians, or degrees with ``degrees=True``. Broadcast against the
+            batch shape of ``axis`` (one axis and many angles, many axes and one
+            angle, or any NumPy-broadcastable pair); the result has the
+            broadcast shape (``()`` for one axis and a scalar angle).
+
+        The dtype is NumPy's promotion of the two inputs' dtypes, integers
+        counting as float64: float32 with float32 stays float32.
 
         Raises
         ------
@@ -187,7 +229,8 @@ class SO3(LieGroup):
         axis = as_float_array(axis, "axes")
         angle = as_float_array(angle, "angles")
         if degrees:
-            angle = np.deg2rad(angle)
+            # np.deg2rad of a 0-d array is a NumPy scalar, which the core refuses
+            angle = np.asarray(np.deg2rad(angle))
         dt = result_dtype(axis.dtype, angle.dtype)
         q = _core.so3_from_axis_angle(axis.astype(dt, copy=False), angle.astype(dt, copy=False))
         return wrap(cls, q)
@@ -196,26 +239,96 @@ class SO3(LieGroup):
     def from_euler(cls, seq: str, angles, degrees: bool = False) -> SO3:
         """Rotations from Euler angles, scipy's conventions.
 
-        ``seq`` is three axis letters: lowercase = extrinsic (fixed axes),
-        uppercase = intrinsic (moving axes); consecutive axes differ (12
-        sequences each way). Angles are in sequence order:
-        ``from_euler("xyz", [a, b, g]) = Rz(g) Ry(b) Rx(a)`` (seed eq. 4) and
-        ``from_euler("XYZ", [a, b, g]) = Rx(a) Ry(b) Rz(g)``.
+        ``seq`` is one to three axis letters: lowercase = extrinsic (fixed
+        axes), uppercase = intrinsic (moving axes), never mixed; consecutive
+        axes differ (so ``"xyx"`` is allowed, ``"xxy"`` and ``"zz"`` are not).
+        Angles are in sequence order, ``angles[..., n]`` turning about
+        ``seq[n]``: ``from_euler("xyz", [a, b, g]) = Rz(g) Ry(b) Rx(a)`` (the
+        tutorial '3D rotation and Lie group' (MathematicalRobotics), eq. 4) and
+        ``from_euler("XYZ", [a, b, g]) = Rx(a) Ry(b) Rz(g)``; for two axes
+        ``from_euler("xy", [a, b]) = Ry(b) Rx(a)`` and
+        ``from_euler("XY", [a, b]) = Rx(a) Ry(b)``; one axis is the elemental
+        rotation (:meth:`rx`, :meth:`ry`, :meth:`rz`). A 1- or 2-axis sequence
+        is the 3-axis one completed with zero angles (exactly the identity).
 
         Parameters
         ----------
         seq : str
-        angles : array_like, shape (..., 3)
+        angles : float or array_like, shape (..., len(seq))
+            Radians, or degrees with ``degrees=True``. The last axis holds one
+            angle per letter of ``seq``; the batch shape is
+            ``np.atleast_1d(angles).shape[:-1]``, as in scipy ≥ 1.17:
+
+            - 3 axes: ``(3,)`` one rotation, ``(N, 3)`` N rotations, ``(..., 3)``;
+            - 2 axes: ``(2,)`` one rotation, ``(N, 2)`` N rotations, ``(..., 2)``;
+            - 1 axis: a scalar or ``(1,)`` one rotation, ``(N, 1)`` N rotations,
+              ``(..., 1)``. A flat ``(N,)`` with N > 1 raises; use
+              ``angles[:, None]`` or :meth:`rx`/:meth:`ry`/:meth:`rz`, which
+              take angles of any shape.
+
+            float32 stays float32; integers become float64.
 
         Raises
         ------
         ValueError
-            Unknown sequence, wrong shape, non-finite angles.
+            Unknown sequence, wrong shape, non-finite angles (naming the index
+            of the first bad element).
+        TypeError
+            ``seq`` not a string; complex or non-numeric angles.
+
+        Examples
+        --------
+        >>> import numpy as np, liekit
+        >>> liekit.SO3.from_euler("z", 90, degrees=True).shape
+        ()
+        >>> liekit.SO3.from_euler("z", [[10], [20], [30]], degrees=True).shape
+        (3,)
+        >>> liekit.SO3.from_euler("ZY", np.zeros((2, 5, 2))).shape
+        (2, 5)
+        >>> r = liekit.SO3.from_euler("xy", [0.3, 0.4])  # Ry(0.4) Rx(0.3)
+        >>> bool(r.isclose(liekit.SO3.ry(0.4) @ liekit.SO3.rx(0.3)))
+        True
         """
         _check_seq(seq)
+        if len(seq) != 3:
+            return cls._from_short_euler(seq, angles, degrees)
         if degrees:
             angles = np.deg2rad(as_float_array(angles, "angles"))
-        return wrap(cls, call(lambda a: _core.so3_from_euler(seq, a), "angles", angles))
+        try:
+            q = call(lambda a: _core.so3_from_euler(seq, a), "angles", angles)
+        except ValueError:
+            problem = _euler_seq_problem(seq)  # the core's message says "3 axis letters"
+            if problem is not None:
+                raise ValueError(problem) from None
+            raise
+        return wrap(cls, q)
+
+    @classmethod
+    def _from_short_euler(cls, seq: str, angles, degrees: bool) -> SO3:
+        """:meth:`from_euler` for 1 or 2 axes (other lengths raise): the
+        sequence is completed with the remaining axes and zero angles, which
+        the 3-axis kernel turns into exact identity factors (cos 0 = 1,
+        sin 0 = 0), so the result is the 1- or 2-axis product."""
+        problem = _euler_seq_problem(seq)
+        if problem is not None:
+            raise ValueError(problem)
+        n = len(seq)
+        a = as_float_array(angles, "angles")
+        if a.ndim == 0 and n == 1:
+            a = a.reshape(1)
+        if a.ndim == 0 or a.shape[-1] != n:
+            hint = " (or be a scalar; N rotations: shape (N, 1))" if n == 1 else ""
+            raise ValueError(
+                f"angles must have shape (..., {n}){hint} for the {n}-axis sequence "
+                f"{seq!r}, got {a.shape}"
+            )
+        if degrees:
+            a = np.deg2rad(a)
+        rest = "".join(ch for ch in "xyz" if ch not in seq.lower())
+        full = seq + (rest if seq.islower() else rest.upper())
+        padded = np.zeros(a.shape[:-1] + (3,), a.dtype)
+        padded[..., :n] = a
+        return wrap(cls, _core.so3_from_euler(full, padded))
 
     @classmethod
     def _elemental(cls, axis: int, angle, degrees: bool) -> SO3:
@@ -225,18 +338,21 @@ class SO3(LieGroup):
 
     @classmethod
     def rx(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about x (seed eq. 1): ``[[1, 0, 0], [0, c, −s], [0, s, c]]``.
-        ``angle`` of any shape gives a batch of that shape."""
+        """Rotations about x (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 1): ``[[1, 0, 0], [0, c, −s], [0, s, c]]``. ``angle`` of any shape gives
+        a batch of that shape."""
         return cls._elemental(0, angle, degrees)
 
     @classmethod
     def ry(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about y (seed eq. 2): ``[[c, 0, s], [0, 1, 0], [−s, 0, c]]``."""
+        """Rotations about y (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 2): ``[[c, 0, s], [0, 1, 0], [−s, 0, c]]``."""
         return cls._elemental(1, angle, degrees)
 
     @classmethod
     def rz(cls, angle, degrees: bool = False) -> SO3:
-        """Rotations about z (seed eq. 3): ``[[c, −s, 0], [s, c, 0], [0, 0, 1]]``."""
+        """Rotations about z (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
+        eq. 3): ``[[c, −s, 0], [s, c, 0], [0, 0, 1]]``."""
         return cls._elemental(2, angle, degrees)
 
     @classmethod
@@ -252,6 +368,7 @@ class SO3(LieGroup):
         shape : int or tuple of int
         rng : numpy.random.Generator, int seed or None
         dtype : float64 or float32
+            Either byte order (``">f4"`` is float32); the result is native.
         """
         shape = normalize_shape(shape)
         dt = check_dtype(dtype)
@@ -291,31 +408,17 @@ class SO3(LieGroup):
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
-    def _as_matrix_py(self, out=None) -> np.ndarray:
-        """Rotation matrices, shape ``(..., 3, 3)``:
-        ``R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²`` (= ``I + 2w[v]× + 2[v]×²`` for
-        a unit ``q``, but blind to the stored norm's rounding). ``out``: an
-        optional C-contiguous ``(..., 3, 3)`` array of the dtype to fill."""
-        if out is None:
-            return _core.so3_as_matrix(self._q)
-        return _core.so3_as_matrix(self._q, out)
-
-    def _log_py(self, jacobians: bool = False, out=None):
-        """The logarithm map ``SO(3) → so(3)``: rotation vectors ``(..., 3)``
-        (with ``jacobians=True``: ``(ω, J_r⁻¹(ω))``).
-
-        Principal value (angle in ``[0, π]``). Seed eqs. 12–14 (arccos of the
-        trace) lose accuracy near 0 and π and divide 0 by 0 at both ends;
-        liekit goes through the quaternion instead: ``θ = 2 atan2(‖v‖, |w|)``,
-        ``ω = sign(w) θ v/‖v‖`` with a series for small ``‖v‖``. At θ = π exactly
-        either sign is correct; the stored quaternion's sign picks one.
-        """
-        w = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
-        return (w, _core.so3_right_jacobian_inv(w)) if jacobians else w
-
     def as_rotvec(self, degrees: bool = False, out=None) -> np.ndarray:
         """Rotation vectors ``(..., 3)``; the same as :meth:`log` (radians), or
-        degrees with ``degrees=True``; ``out`` as in :meth:`log`."""
+        degrees with ``degrees=True``; ``out`` as in :meth:`log`.
+
+        Principal value (angle in ``[0, π]``), computed from the quaternion:
+        ``θ = 2 atan2(‖v‖, |w|)``, ``ω = sign(w) θ v/‖v‖`` with a series for
+        small ``‖v‖``. (The arccos of the trace of the tutorial '3D rotation and
+        Lie group' (MathematicalRobotics), eqs. 12–14, loses accuracy near 0 and
+        π and divides 0 by 0 at both ends.) At θ = π exactly either sign is
+        correct; the stored quaternion's sign picks one.
+        """
         v = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
 
@@ -345,7 +448,8 @@ class SO3(LieGroup):
         Parameters
         ----------
         seq : str
-            As in :meth:`from_euler`.
+            Three axis letters, as in :meth:`from_euler` (``as_euler`` has no
+            1- or 2-axis form, as scipy's: ``ValueError``).
         degrees : bool
         return_gimbal_lock : bool
             Also return a boolean mask ``(...)``: elements whose middle angle is
