@@ -14,6 +14,7 @@ import pytest
 
 import liekit
 from liekit import SE3, SO3
+from liekit import _tutorial as tut
 from liekit.cli import main
 
 DEG = np.pi / 180
@@ -39,29 +40,13 @@ def nums(values):
     return [repr(float(v)) for v in np.ravel(values)]
 
 
-def rx(a):
-    """Seed eq. 1 by hand."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def ry(b):
-    """Seed eq. 2 by hand."""
-    c, s = np.cos(b), np.sin(b)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def rz(g):
-    """Seed eq. 3 by hand."""
-    c, s = np.cos(g), np.sin(g)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+# The tutorial's eqs. 1-3, as printed.
+rx, ry, rz = tut.rx, tut.ry, tut.rz
 
 
 def rodrigues(axis, angle):
-    """Seed eq. 10 (Rodrigues) by hand."""
-    u = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+    """The tutorial's eq. 10 (Rodrigues) for any non-zero axis."""
+    return tut.rodrigues(np.asarray(axis, float) / np.linalg.norm(axis), angle)
 
 
 def quat_matrix(q):
@@ -353,9 +338,7 @@ def test_non_orthogonal_matrix_is_projected_with_a_warning(capsys):
 # ------------------------------------------------------------------ poses
 
 
-def hat(w):
-    """[w]x by hand."""
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+hat = tut.hat  # [w]x by hand
 
 
 def se3_exp_numpy(tau):

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from liekit import SO3
+from liekit import _tutorial as tut
 
 EPS = np.finfo(np.float64).eps
 TOL = 8 * EPS  # absolute, for matrices with entries in [-1, 1]
@@ -22,26 +23,9 @@ def rng(k=0):
     return np.random.default_rng(SEED + k)
 
 
-# The elemental rotations exactly as printed in eqs. 1-3.
-def Rx(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def Ry(b):
-    c, s = np.cos(b), np.sin(b)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def Rz(g):
-    c, s = np.cos(g), np.sin(g)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-def hat_np(w):
-    """[ω]× as printed in eq. 6: [[0, −γ, β], [γ, 0, −α], [−β, α, 0]] for ω = (α, β, γ)."""
-    a, b, g = w
-    return np.array([[0, -g, b], [g, 0, -a], [-b, a, 0]])
+# The elemental rotations (eqs. 1-3) and [ω]× (eq. 6) exactly as printed, built
+# once for the tour and the tests.
+Rx, Ry, Rz, hat_np = tut.rx, tut.ry, tut.rz, tut.hat
 
 
 ANGLES = [0.0, 1e-9, 0.3, -0.7, 1.0, np.pi / 2, 2.5, np.pi, -3.0, 5.0]
@@ -335,14 +319,8 @@ def test_eq11_corrected_entries():
 
 
 def log_by_trace(m, seed_sign=False):
-    """Eqs. 12–14 as corrected: θ = arccos((tr R − 1)/2) with the argument
-    clamped to [−1, 1]; ω = θ/(2 sin θ) [R₃₂ − R₂₃, R₁₃ − R₃₁, R₂₁ − R₁₂]
-    (``seed_sign``: the printed third component R₁₂ − R₂₁)."""
-    theta = np.arccos(np.clip((np.trace(m) - 1) / 2, -1.0, 1.0))
-    third = m[0, 1] - m[1, 0] if seed_sign else m[1, 0] - m[0, 1]
-    v = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], third])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return theta / (2 * np.sin(theta)) * v
+    """Eqs. 12–14 as corrected (``seed_sign``: the printed third component R₁₂ − R₂₁)."""
+    return tut.log(m, printed_sign=seed_sign)
 
 
 def test_eqs_12_to_14_agree_with_log_at_generic_angles():

@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 from . import SE3, SO3, __version__
+from . import _tutorial as tut
 
 __all__ = ["main", "build_parser", "convert", "tour", "CliError"]
 
@@ -654,37 +655,6 @@ def _m(R, fmt="{: .4f}") -> list[str]:
     return ["[" + " ".join(fmt.format(x + 0.0) for x in row) + " ]" for row in R]
 
 
-def _rx(a):
-    """Seed eq. 1, built in numpy."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def _ry(b):
-    """Seed eq. 2, built in numpy."""
-    c, s = np.cos(b), np.sin(b)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def _rz(g):
-    """Seed eq. 3, built in numpy."""
-    c, s = np.cos(g), np.sin(g)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-def _hat(w):
-    """The skew-symmetric matrix [w]x, built in numpy."""
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-
-
-def _seed_log(R):
-    """Seed eqs. 12-14 (third component's sign corrected), as written: no special cases."""
-    th = np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1))
-    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return th * skew / (2 * np.sin(th))
-
-
 def _angle_between(A, B) -> float:
     """The angle (radians) of the rotation taking matrix ``A`` to matrix ``B``."""
     return float((SO3.from_matrix(A).inverse() @ SO3.from_matrix(B)).magnitude())
@@ -706,8 +676,8 @@ def tour(out=None) -> int:
 
     # 1. Euler order
     a, b, g = d2r([10.0, 20.0, 30.0])
-    r_xyz = _rz(g) @ _ry(b) @ _rx(a)
-    r_zxy = _ry(b) @ _rx(a) @ _rz(g)
+    r_xyz = tut.rz(g) @ tut.ry(b) @ tut.rx(a)
+    r_zxy = tut.ry(b) @ tut.rx(a) @ tut.rz(g)
     w("\n1. Euler order matters (eqs. 4 and 5), α, β, γ = 10°, 20°, 30° about x, y, z\n")
     w(f"   {'R_xyz = Rz Ry Rx (eq. 4)':<30}    R_zxy = Ry Rx Rz (eq. 5)\n")
     for left, right in zip(_m(r_xyz), _m(r_zxy), strict=True):
@@ -730,7 +700,7 @@ def tour(out=None) -> int:
     for th in (0.1, 0.05, 0.025):
         rx = SO3.from_euler("xyz", [th, th, th]).as_matrix()
         rz = SO3.from_euler("zxy", [th, th, th]).as_matrix()
-        e_lin = np.abs(rx - (np.eye(3) + _hat([th, th, th]))).max()
+        e_lin = np.abs(rx - (np.eye(3) + tut.hat([th, th, th]))).max()
         e_ord = np.abs(rx - rz).max()
         w(
             f"   {th:6.3f}        {e_lin:.3e}        {e_lin / th**2:.3f}"
@@ -746,20 +716,19 @@ def tour(out=None) -> int:
     w("   and the product is not even a rotation (det > 1):\n")
     w("        n    max error    n · error    det - 1\n")
     for n in (10, 100, 1000):
-        P = np.linalg.matrix_power(np.eye(3) + _hat(om) / n, n)
+        P = np.linalg.matrix_power(np.eye(3) + tut.hat(om) / n, n)
         e = np.abs(P - R).max()
         w(f"   {n:6d}    {e:.3e}    {n * e:.4f}       {np.linalg.det(P) - 1:.3e}\n")
 
     # 4. Series vs Rodrigues
     r = om / theta
-    K = _hat(r)
-    rod = np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+    rod = tut.rodrigues(r, theta)
     w("\n4. The series (eq. 9, exponent k) truncated after k terms vs Rodrigues (eq. 10)\n")
     w("   R = I + sin θ [r]x + (1 - cos θ) [r]x², using [r]x³ = -[r]x and r rᵀ = [r]x² + I\n")
     terms, S, term = [], np.zeros((3, 3)), np.eye(3)
     for k in range(1, 21):
         S = S + term
-        term = term @ _hat(om) / k
+        term = term @ tut.hat(om) / k
         if k in (2, 4, 8, 12, 16, 20):
             terms.append(f"k={k}: {np.abs(S - rod).max():.1e}")
     w("   max error: " + ", ".join(terms[:3]) + ",\n              " + ", ".join(terms[3:]) + "\n")
@@ -776,7 +745,7 @@ def tour(out=None) -> int:
     for label, v, up_to_sign in cases:
         Rm = SO3.exp(v).as_matrix()
         errs = []
-        for est in (SO3.from_matrix(Rm).log(), _seed_log(Rm)):
+        for est in (SO3.from_matrix(Rm).log(), tut.log(Rm)):
             e = np.linalg.norm(est - v)
             if up_to_sign:
                 e = min(e, np.linalg.norm(est + v))
