@@ -1,0 +1,65 @@
+"""The ``liekit`` command: ``liekit tour`` and ``liekit convert``.
+
+``liekit tour`` walks through the seed text (``3d-rotation-and-lie-group.md``)
+on live numbers. ``liekit convert`` turns one rotation or pose (rigid motion,
+SE(3)), or a file of them, from any representation into the others::
+
+    liekit convert euler xyz 10 20 30 --degrees
+    liekit convert quat 0 0 0.3826834 0.9238795 --to matrix
+    liekit convert quat --file rots.txt --to rotvec > rotvecs.csv
+    liekit convert euler ZYX --file - --degrees < angles.txt
+    liekit convert pose 1 2 3 0 0 0.3826834 0.9238795 --to matrix4
+    liekit convert matrix4 --file poses.csv --to pose --to euler:ZYX
+
+Errors in the input print one line, ``liekit: error: <message>``, on stderr and
+exit with status 2. :func:`main` takes ``argv`` and returns the exit status, so
+it can be called in-process.
+
+The modules: :mod:`._parse` (argument parsing, :class:`CliError`), :mod:`._reprs`
+(the table of representations, one record each), :mod:`._convert` and
+:mod:`._tour` (the two commands).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from ._convert import convert
+from ._parse import CliError, build_parser, one_line, protect_negative_numbers
+from ._tour import tour
+
+__all__ = ["main", "build_parser", "convert", "tour", "CliError"]
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``liekit`` command; returns the exit status (0 or 2).
+
+    ``argv`` defaults to ``sys.argv[1:]``. Help and ``--version`` return 0; bad
+    arguments or input print ``liekit: error: <message>`` on stderr and return 2.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser, commands = build_parser()
+    try:
+        if argv and argv[0] in commands:
+            args = commands[argv[0]].parse_intermixed_args(protect_negative_numbers(argv[1:]))
+        else:
+            args = parser.parse_args(argv)
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else 2
+    try:
+        if args.command == "tour":
+            return tour()
+        return convert(args)
+    except CliError as e:
+        sys.stderr.write(f"liekit: error: {one_line(e)}\n")
+        return 2
+    except (ValueError, TypeError) as e:  # anything liekit rejects that slipped through
+        sys.stderr.write(f"liekit: error: {one_line(e)}\n")
+        return 2
+    except BrokenPipeError:  # e.g. `liekit convert ... | head`
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass
+        return 141

@@ -1,0 +1,175 @@
+"""Argument parsing of the ``liekit`` command and its shared errors."""
+
+from __future__ import annotations
+
+import argparse
+
+from .. import SO3, __version__
+from ._reprs import INPUTS, OUTPUTS, POSE_OUTPUTS, REPRS, help_epilog
+
+
+class CliError(Exception):
+    """A user error: reported as ``liekit: error: <message>``, exit status 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line, ``liekit: error: …``."""
+
+    def error(self, message):
+        """Prints a one-line error naming the help command, exits with status 2."""
+        hint = f"{self.prog} --help"
+        self.exit(2, f"liekit: error: {one_line(message)} (see '{hint}')\n")
+
+
+def one_line(message) -> str:
+    """``message`` as one line: runs of whitespace, newlines included, become one space."""
+    return " ".join(str(message).split())
+
+
+def build_parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
+    """The top-level parser and the parser of each subcommand (by name)."""
+    parser = Parser(
+        prog="liekit",
+        description=(
+            "liekit: rotations as Lie groups. 'liekit tour' walks through the seed text "
+            "on live numbers; 'liekit convert' converts rotations and poses between "
+            "representations."
+        ),
+        epilog="Run 'liekit COMMAND --help' for the options of a command.",
+    )
+    parser.add_argument("--version", action="version", version=f"liekit {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    tour_p = sub.add_parser(
+        "tour",
+        help="a short walkthrough of the seed text on live numbers",
+        description=(
+            "Euler order (eqs. 4, 5), the small-angle approximation (6), exp as a product "
+            "limit (7, 8) and as a series (9) against Rodrigues (10), the log round trip "
+            "(12-14) including θ = π, and gimbal lock, computed live with liekit and numpy."
+        ),
+    )
+    tour_p.set_defaults(command="tour")
+    conv = sub.add_parser(
+        "convert",
+        help="convert rotations and poses between representations",
+        usage=(
+            "%(prog)s REPR [VALUE ...] [--to OUT] [--seq SEQ] [--degrees]\n"
+            "       [--file PATH] [--csv] [--no-canonical]"
+        ),
+        description="Convert one rotation or pose (or a file of them) to other representations.",
+        epilog=help_epilog(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    conv.add_argument("rep", metavar="REPR", nargs="?", help="input representation (see below)")
+    conv.add_argument(
+        "values",
+        metavar="VALUE",
+        nargs="*",
+        help="the numbers of the rotation or pose (for euler: SEQ, then 3 angles)",
+    )
+    conv.add_argument(
+        "--to",
+        action="append",
+        metavar="OUT",
+        help="output only this representation (repeatable); default: all of them",
+    )
+    conv.add_argument(
+        "--seq", default="xyz", help="Euler sequence of the 'euler' output (default: xyz)"
+    )
+    conv.add_argument("--degrees", action="store_true", help="angles in degrees (input and output)")
+    conv.add_argument(
+        "--file",
+        "-f",
+        metavar="PATH",
+        help="read one rotation or pose per line from PATH ('-' = stdin); writes CSV",
+    )
+    conv.add_argument(
+        "--csv", action="store_true", help="CSV output for a single rotation or pose as well"
+    )
+    conv.add_argument(
+        "--no-canonical",
+        dest="canonical",
+        action="store_false",
+        help="keep liekit's sign of the quaternion (default: the sign with w >= 0)",
+    )
+    conv.set_defaults(command="convert")
+    return parser, {"tour": tour_p, "convert": conv}
+
+
+def is_numbers(token: str) -> bool:
+    """Whether ``token`` is a number or a comma-separated list of numbers."""
+    try:
+        [float(p) for p in token.split(",") if p]
+    except ValueError:
+        return False
+    return any(token.split(","))
+
+
+def protect_negative_numbers(argv: list[str]) -> list[str]:
+    """Makes numbers such as ``-1e-3`` or ``-inf`` reach argparse as positionals.
+
+    argparse only recognizes plain negative numbers (``-1``, ``-0.5``); a leading
+    space marks any other token starting with ``-`` as a positional, and
+    ``float()`` ignores the space. The value of ``--file`` is left alone.
+    """
+    out = []
+    for i, tok in enumerate(argv):
+        after_file = i > 0 and argv[i - 1] in ("--file", "-f")
+        if tok.startswith("-") and len(tok) > 1 and not after_file and is_numbers(tok):
+            tok = " " + tok
+        out.append(tok)
+    return out
+
+
+def split(tokens) -> list[str]:
+    """Tokens split further at commas and whitespace, empty pieces dropped."""
+    out = []
+    for tok in tokens:
+        out.extend(tok.replace(",", " ").split())
+    return out
+
+
+def numbers(tokens: list[str], rep: str, where: str = "") -> list[float]:
+    """Parses the numbers of one rotation or pose of representation ``rep``."""
+    r = INPUTS[rep]
+    n = r.n_inputs
+    if len(tokens) != n:
+        raise CliError(f"{where}{rep} needs {n} numbers ({r.what}), got {len(tokens)}")
+    try:
+        return [float(tok) for tok in tokens]
+    except ValueError:
+        bad = next(tok for tok in tokens if not is_numbers(tok))
+        raise CliError(f"{where}{bad!r} is not a number") from None
+
+
+def check_seq(seq: str, what: str) -> str:
+    """Validates an Euler sequence with liekit itself; ``what`` names the argument."""
+    try:
+        SO3.identity().as_euler(seq, return_gimbal_lock=True)
+    except (ValueError, TypeError) as e:
+        raise CliError(f"{what}: {one_line(e)}") from None
+    return seq
+
+
+def parse_outputs(to, seq: str, pose: bool = False) -> list[tuple[str, str | None]]:
+    """The requested outputs as ``(name, euler_seq_or_None)``; if ``to`` is None, all
+    of them: every rotation output, preceded by every pose output if ``pose``."""
+    if not to:
+        names = POSE_OUTPUTS + OUTPUTS if pose else OUTPUTS
+        return [
+            (name, check_seq(seq, "--seq") if REPRS[name].takes_seq else None) for name in names
+        ]
+    outs = []
+    for item in to:
+        name, sep, s = item.partition(":")
+        r = REPRS.get(name)
+        if r is None or (sep and not r.takes_seq):
+            plain = [n for n in OUTPUTS if not REPRS[n].takes_seq] + list(POSE_OUTPUTS)
+            with_seq = [f"{n}, {n}:SEQ" for n in REPRS if REPRS[n].takes_seq]
+            choices = ", ".join(plain + with_seq)
+            raise CliError(f"--to: unknown output {item!r}; choose from {choices}")
+        if r.takes_seq:
+            s = check_seq(s, f"--to {item}") if sep else check_seq(seq, "--seq")
+        outs.append((name, s if r.takes_seq else None))
+    return outs
