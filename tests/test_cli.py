@@ -138,6 +138,15 @@ def test_tour_runs_and_mentions_each_topic(capsys):
     assert len(out.splitlines()) < 90  # one or two screens
 
 
+@pytest.mark.parametrize("argv", [["tour"], ["--help"], ["tour", "--help"]])
+def test_tour_and_help_name_the_tutorial(capsys, argv):
+    """The tour and the help name the tutorial by its title, never "the seed"."""
+    rc, out, _ = run(capsys, *argv)
+    assert rc == 0
+    assert "tutorial '3D rotation and Lie group'" in " ".join(out.split())
+    assert "seed" not in out.lower()
+
+
 def test_tour_small_angle_and_product_limit_numbers(capsys):
     """The tour's tables show error ~ θ² (eq. 6) and ~ 1/n (eq. 7)."""
     _, out, _ = run(capsys, "tour")

@@ -1,8 +1,9 @@
 """The ``liekit`` command: ``liekit tour`` and ``liekit convert``.
 
-``liekit tour`` walks through the seed text (``3d-rotation-and-lie-group.md``)
-on live numbers. ``liekit convert`` turns one rotation or pose (rigid motion,
-SE(3)), or a file of them, from any representation into the others::
+``liekit tour`` walks through the tutorial '3D rotation and Lie group' (from the
+MathematicalRobotics tutorial) on live numbers. ``liekit convert`` turns one
+rotation or pose (rigid motion, SE(3)), or a file of them, from any
+representation into the others::
 
     liekit convert euler xyz 10 20 30 --degrees
     liekit convert quat 0 0 0.3826834 0.9238795 --to matrix

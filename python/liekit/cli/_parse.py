@@ -31,9 +31,9 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argument
     parser = Parser(
         prog="liekit",
         description=(
-            "liekit: rotations as Lie groups. 'liekit tour' walks through the seed text "
-            "on live numbers; 'liekit convert' converts rotations and poses between "
-            "representations."
+            "liekit: rotations as Lie groups. 'liekit tour' walks through the tutorial "
+            "'3D rotation and Lie group' (from the MathematicalRobotics tutorial) on live "
+            "numbers; 'liekit convert' converts rotations and poses between representations."
         ),
         epilog="Run 'liekit COMMAND --help' for the options of a command.",
     )
@@ -42,11 +42,13 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argument
     sub.required = True
     tour_p = sub.add_parser(
         "tour",
-        help="a short walkthrough of the seed text on live numbers",
+        help="a short walkthrough of the tutorial '3D rotation and Lie group' on live numbers",
         description=(
-            "Euler order (eqs. 4, 5), the small-angle approximation (6), exp as a product "
-            "limit (7, 8) and as a series (9) against Rodrigues (10), the log round trip "
-            "(12-14) including θ = π, and gimbal lock, computed live with liekit and numpy."
+            "The tutorial '3D rotation and Lie group' (from the MathematicalRobotics "
+            "tutorial) on live numbers: Euler order (eqs. 4, 5), the small-angle "
+            "approximation (6), exp as a product limit (7, 8) and as a series (9) against "
+            "Rodrigues (10), the log round trip (12-14) including θ = π, and gimbal lock, "
+            "computed live with liekit and numpy."
         ),
     )
     tour_p.set_defaults(command="tour")

@@ -1,4 +1,6 @@
-"""``liekit tour``: the seed '3D rotation and Lie group' on live numbers."""
+"""``liekit tour``: the tutorial '3D rotation and Lie group' (from the
+MathematicalRobotics tutorial) on live numbers. The tutorial's own formulas come
+from :mod:`liekit._tutorial`."""
 
 from __future__ import annotations
 
@@ -21,17 +23,20 @@ def _angle_between(A, B) -> float:
 
 
 def tour(out=None) -> int:
-    """Prints the walkthrough of the seed on live numbers (``liekit tour``)."""
+    """Prints the walkthrough of the tutorial on live numbers (``liekit tour``)."""
     out = sys.stdout if out is None else out
     w = out.write
     d2r = np.deg2rad
-    w("liekit tour: the seed '3D rotation and Lie group' on live numbers\n")
-    w("=" * 66 + "\n")
+    title = "liekit tour: the tutorial '3D rotation and Lie group' on live numbers"
+    w(title + "\n")
+    w("(from the MathematicalRobotics tutorial; the equation numbers are its own)\n")
+    w("=" * len(title) + "\n")
     w(
         "Conventions: rotations are active (R @ v rotates v); quaternions are Hamilton,\n"
         "stored [x, y, z, w] (scalar last); Euler sequences follow scipy: lowercase =\n"
         "extrinsic (fixed axes), uppercase = intrinsic (moving axes), angles in sequence\n"
-        'order. Seed R_xyz(α, β, γ) = Rz(γ) Ry(β) Rx(α) is SO3.from_euler("xyz", [α, β, γ]).\n'
+        "order. The tutorial's R_xyz(α, β, γ) = Rz(γ) Ry(β) Rx(α) is\n"
+        'SO3.from_euler("xyz", [α, β, γ]).\n'
     )
 
     # 1. Euler order
@@ -54,7 +59,7 @@ def tour(out=None) -> int:
 
     # 2. Small angles
     w("\n2. Small angles (eq. 6): cos a ≈ 1, sin a ≈ a, sin a sin b ≈ 0 in eqs. 4 and 5\n")
-    w("   (the seed says 8 and 9). With α = β = γ = θ both orders tend to I + [ω]x,\n")
+    w("   (the tutorial says 8 and 9). With α = β = γ = θ both orders tend to I + [ω]x,\n")
     w("   and to each other, with an error ~ θ²:\n")
     w("        θ    max|R_xyz - (I+[ω]x)|   / θ²    max|R_xyz - R_zxy|   / θ²\n")
     for th in (0.1, 0.05, 0.025):
@@ -96,7 +101,7 @@ def tour(out=None) -> int:
 
     # 5. Log round trip
     w("\n5. Log round trip (eqs. 12-14): R = exp(ω) as a matrix, then log R; |ω' - ω| / |ω|\n")
-    w("                        SO3.from_matrix(R).log()    seed eqs. 12-14\n")
+    w("                        SO3.from_matrix(R).log()    tutorial eqs. 12-14\n")
     cases = [
         ("θ = 1.07 (generic)", om, False),
         ("θ = 1e-8", 1e-8 * r, False),
@@ -115,7 +120,8 @@ def tour(out=None) -> int:
         "   At θ = 1e-8, tr R rounds to 3 and eq. 14 is 0/0; at θ = π the skew part is\n"
         "   rounding noise and the axis must come from r rᵀ = (R + I)/2 (ω and -ω are then\n"
         "   the same rotation, so the error is up to sign). liekit goes matrix → quaternion\n"
-        "   → 2 atan2(|v|, w). The seed's third component R12 - R21 should read R21 - R12.\n"
+        "   → 2 atan2(|v|, w). The tutorial's third component R12 - R21 should read\n"
+        "   R21 - R12.\n"
     )
 
     # 6. Gimbal lock
