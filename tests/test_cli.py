@@ -732,6 +732,25 @@ def test_batch_all_columns_and_round_trip_of_csv(capsys, monkeypatch, tmp_path):
     np.testing.assert_allclose(csv_table(text)[1], ROTS.as_rotvec(), atol=1e-14)
 
 
+@pytest.mark.parametrize("header", ["qx,qy,qz,qw\n", ""], ids=["header", "no_header"])
+def test_batch_file_with_a_byte_order_mark(capsys, tmp_path, monkeypatch, header):
+    """A UTF-8 byte-order mark (Excel's "CSV UTF-8") at the start of a file or of
+    stdin is not part of the first field: the header is still recognized."""
+    text = header + "\n".join(",".join(nums(q)) for q in ROTS.as_quat()) + "\n"
+    path = tmp_path / "excel.csv"
+    path.write_text(text, encoding="utf-8-sig")
+    assert path.read_bytes().startswith(b"\xef\xbb\xbf")
+    rc, out, err = run(capsys, "convert", "quat", "--file", path, "--to", "rotvec")
+    assert rc == 0 and err == "", err
+    header_row, data = csv_table(out)
+    assert header_row == ["rotvec_x", "rotvec_y", "rotvec_z"]
+    np.testing.assert_allclose(data, ROTS.as_rotvec(), atol=1e-14)
+    monkeypatch.setattr(sys, "stdin", io.StringIO("\ufeff" + text))
+    rc, out_stdin, err = run(capsys, "convert", "quat", "--file", "-", "--to", "rotvec")
+    assert rc == 0 and err == "", err
+    assert out_stdin == out
+
+
 def test_batch_empty_file_gives_header_only(capsys, tmp_path):
     """A file without rotations gives the header row alone."""
     path = tmp_path / "empty.txt"

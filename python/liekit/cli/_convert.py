@@ -104,12 +104,15 @@ def _matrix_warning(rep: str, arr: np.ndarray, linenos) -> str | None:
 
 
 def _read_rows(path: str, rep: str, stdin) -> tuple[list[list[float]], list[int]]:
-    """Rows of numbers and their line numbers from ``path`` (``-`` = ``stdin``)."""
+    """Rows of numbers and their line numbers from ``path`` (``-`` = ``stdin``).
+
+    A UTF-8 byte-order mark at the start (Excel's "CSV UTF-8") is dropped.
+    """
     try:
         if path == "-":
-            lines = stdin.read().splitlines()
+            lines = stdin.read().removeprefix("\ufeff").splitlines()
         else:
-            with open(path, encoding="utf-8") as fh:
+            with open(path, encoding="utf-8-sig") as fh:
                 lines = fh.read().splitlines()
     except (OSError, UnicodeDecodeError) as e:
         reason = one_line(getattr(e, "strerror", None) or e)
