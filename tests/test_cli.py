@@ -929,6 +929,43 @@ def test_bad_line_in_batch_names_the_line(capsys, tmp_path, content, line, needl
     assert len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize(
+    ("content", "line", "field"),
+    [
+        ("0,0,0,1\n1,,2,3,4\n", 2, 2),  # was read as 1,2,3,4: the later values shifted
+        ("0,0,0,1\n1,,2,3\n", 2, 2),
+        ("qx,qy,qz,qw\n0,0,0,1\n# c\n0, ,0,1,1\n", 4, 2),
+        ("0,0,0,1,\n", 1, 5),
+        (",0,0,0,1\n", 1, 1),
+    ],
+)
+def test_empty_csv_field_is_an_error(capsys, tmp_path, content, line, field):
+    """An empty comma-separated field is an error naming the line and the field, not
+    dropped (which shifted the values after it)."""
+    path = tmp_path / "gaps.csv"
+    path.write_text(content)
+    rc, out, err = run(capsys, "convert", "quat", "--file", path)
+    assert rc == 2 and out == ""
+    assert err == (
+        f"liekit: error: line {line}: field {field} is empty "
+        "(each comma-separated field must hold a number)\n"
+    )
+
+
+def test_empty_field_on_the_command_line(capsys):
+    """On the command line too; a comma next to a space is still only a separator."""
+    rc, out, err = run(capsys, "convert", "quat", "1,,2,3,4")
+    assert rc == 2 and out == ""
+    assert err == (
+        "liekit: error: quat: field 2 is empty (each comma-separated field must hold a number)\n"
+    )
+    rc, out, err = run(
+        capsys, "convert", "quat", "0,", "0,", "0.6,", "0.8", "--to", "quat", "--csv"
+    )
+    assert rc == 0 and err == "", err
+    np.testing.assert_allclose(csv_table(out)[1][0], [0, 0, 0.6, 0.8], atol=1e-15)
+
+
 def test_bad_reflection_line_from_stdin(capsys, monkeypatch):
     """A reflection matrix on stdin is reported with its line number."""
     monkeypatch.setattr(sys, "stdin", io.StringIO("1 0 0 0 1 0 0 0 1\n1 0 0 0 1 0 0 0 -1\n"))

@@ -123,7 +123,7 @@ def _read_rows(path: str, rep: str, stdin) -> tuple[list[list[float]], list[int]
         text = line.strip()
         if not text or text.startswith("#"):
             continue
-        tokens = split([text])
+        tokens = split([text], where=f"line {k}: ")
         if not rows and header is not None and tokens == header:
             continue
         rows.append(numbers(tokens, rep, where=f"line {k}: "))
@@ -197,7 +197,7 @@ def convert(args: argparse.Namespace, out=None, err=None, stdin=None) -> int:
     if rep not in INPUTS:
         raise CliError(f"unknown representation {rep!r}; choose from {', '.join(INPUTS)}")
     r = INPUTS[rep]
-    values = split(args.values)
+    values = split(args.values, where=f"{rep}: ")
     seq_in = None
     if r.takes_seq:
         example = f"'liekit convert {rep} xyz 10 20 30'"

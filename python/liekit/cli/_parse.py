@@ -124,12 +124,21 @@ def protect_negative_numbers(argv: list[str]) -> list[str]:
     return out
 
 
-def split(tokens) -> list[str]:
-    """Tokens split further at commas and whitespace, empty pieces dropped."""
-    out = []
-    for tok in tokens:
-        out.extend(tok.replace(",", " ").split())
-    return out
+def split(tokens, where: str = "") -> list[str]:
+    """The numbers of ``tokens`` (joined by spaces) separated at commas and whitespace.
+
+    An empty comma-separated field (``1,,2``, or a comma at either end) is an error,
+    not dropped: the values after it would shift. ``where`` starts the message.
+    """
+    text = " ".join(tokens)
+    fields = text.split(",")
+    if len(fields) > 1:
+        for j, field in enumerate(fields, start=1):
+            if not field.strip():
+                raise CliError(
+                    f"{where}field {j} is empty (each comma-separated field must hold a number)"
+                )
+    return text.replace(",", " ").split()
 
 
 def numbers(tokens: list[str], rep: str, where: str = "") -> list[float]:

@@ -419,9 +419,10 @@ _HELP_RULES = """\
   Without --to, a rotation prints every rotation output; a pose prints every pose
   output, then every output of its rotation part.
 
-Numbers may be separated by spaces or commas. Angles are radians unless --degrees
-(it applies to input and output angles, including φ of a tangent, which is the
-rotation vector of R; ρ and translations are lengths, in the input's units).
+Numbers may be separated by spaces or commas; an empty field between commas (as
+in 1,,2) is an error. Angles are radians unless --degrees (it applies to input
+and output angles, including φ of a tangent, which is the rotation vector of R;
+ρ and translations are lengths, in the input's units).
 Quaternions are printed with w >= 0 unless --no-canonical.
 
 batch mode (--file PATH, or --file - for stdin): one rotation or pose per line,
