@@ -3,7 +3,9 @@ poses), batch CSV, errors."""
 
 from __future__ import annotations
 
+import errno
 import io
+import os
 import shutil
 import subprocess
 import sys
@@ -975,6 +977,95 @@ def test_bad_reflection_line_from_stdin(capsys, monkeypatch):
         err == "liekit: error: line 2: matrix has det <= 0 (a reflection or singular matrix "
         "is not a rotation)\n"
     )
+
+
+# ------------------------------------------------------------ write errors
+
+
+class FailingStream(io.StringIO):
+    """A stdout whose ``write`` (or only its ``flush``) raises ``exc``."""
+
+    def __init__(self, exc, on_flush=False):
+        super().__init__()
+        self.exc, self.on_flush = exc, on_flush
+
+    def write(self, text):
+        if not self.on_flush:
+            raise self.exc
+        return super().write(text)
+
+    def writelines(self, lines):
+        for text in lines:
+            self.write(text)
+
+    def flush(self):
+        if self.on_flush:
+            raise self.exc
+
+
+WRITE_ARGVS = [
+    ["convert", "quat", "0", "0", "0", "1"],
+    ["convert", "quat", "0", "0", "0", "1", "--csv"],
+    ["tour"],
+]
+
+
+@pytest.mark.parametrize("on_flush", [False, True], ids=["write", "flush"])
+@pytest.mark.parametrize("argv", WRITE_ARGVS, ids=" ".join)
+def test_write_error_is_one_line(capsys, monkeypatch, argv, on_flush):
+    """A full disk (OSError on write, or on the final flush) is one ``liekit: error``
+    line and exit status 1, not a traceback."""
+    full = FailingStream(OSError(errno.ENOSPC, os.strerror(errno.ENOSPC)), on_flush)
+    monkeypatch.setattr(sys, "stdout", full)
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 1
+    assert err == f"liekit: error: cannot write the output: {os.strerror(errno.ENOSPC)}\n"
+
+
+@pytest.mark.parametrize("on_flush", [False, True], ids=["write", "flush"])
+def test_broken_pipe_is_silent(capsys, monkeypatch, on_flush):
+    """A closed pipe (``liekit ... | head``) ends quietly with status 141, as for SIGPIPE."""
+    monkeypatch.setattr(sys, "stdout", FailingStream(BrokenPipeError(errno.EPIPE, "x"), on_flush))
+    assert main(["convert", "rotvec", "0.1", "0.2", "0.3"]) == 141
+    assert capsys.readouterr().err == ""
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize(
+    "argv", [["convert", "euler", "xyz", "10", "20", "30"], ["tour"]], ids=" ".join
+)
+def test_dev_full_as_stdout(argv):
+    """``liekit ... > /dev/full`` in a real process: one line on stderr, status 1, and
+    nothing from the interpreter's own flush at exit."""
+    with open("/dev/full", "w") as full:
+        p = subprocess.run(
+            [sys.executable, "-m", "liekit", *argv],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=60,
+            check=False,
+        )
+    assert p.returncode == 1
+    assert p.stderr == "liekit: error: cannot write the output: No space left on device\n"
+
+
+def test_pipe_closed_early_in_a_real_process(tmp_path):
+    """A batch piped into a reader that stops after one line (``| head -1``): no traceback."""
+    path = tmp_path / "many.txt"
+    path.write_text("0 0 0.6 0.8\n" * 20000)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "liekit", "convert", "quat", "-f", str(path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    first = p.stdout.readline()
+    p.stdout.close()
+    err = p.stderr.read()
+    p.stderr.close()
+    assert p.wait(timeout=60) == 141
+    assert first.startswith(b"qx,qy,qz,qw,") and err == b""
 
 
 # ------------------------------------------------------------ help, version

@@ -34,12 +34,30 @@ __all__ = ["main", "build_parser", "convert", "tour", "CliError"]
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``liekit`` command; returns the exit status (0 or 2).
+    """Entry point of the ``liekit`` command; returns the exit status.
 
     ``argv`` defaults to ``sys.argv[1:]``. Help and ``--version`` return 0; bad
-    arguments or input print ``liekit: error: <message>`` on stderr and return 2.
+    arguments or input print ``liekit: error: <message>`` on stderr and return 2;
+    an output that cannot be written (a full disk) prints ``liekit: error: cannot
+    write the output: <reason>`` and returns 1; a closed pipe (``liekit ... | head``)
+    returns 141 quietly, as a process killed by SIGPIPE would.
     """
-    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        status = _run(list(sys.argv[1:] if argv is None else argv))
+        sys.stdout.flush()  # a write error of buffered output surfaces here, not at exit
+        return status
+    except BrokenPipeError:  # e.g. `liekit convert ... | head`
+        _discard_stdout()
+        return 141
+    except OSError as e:  # a write error (reading errors are CliErrors): e.g. a full disk
+        _discard_stdout()
+        reason = one_line(e.strerror or e)
+        sys.stderr.write(f"liekit: error: cannot write the output: {reason}\n")
+        return 1
+
+
+def _run(argv: list[str]) -> int:
+    """Parses ``argv`` and runs the command; bad arguments or input are reported here."""
     parser, commands = build_parser()
     try:
         if argv and argv[0] in commands:
@@ -58,9 +76,13 @@ def main(argv=None) -> int:
     except (ValueError, TypeError) as e:  # anything liekit rejects that slipped through
         sys.stderr.write(f"liekit: error: {one_line(e)}\n")
         return 2
-    except BrokenPipeError:  # e.g. `liekit convert ... | head`
-        try:
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        except (OSError, ValueError, AttributeError):
-            pass
-        return 141
+
+
+def _discard_stdout() -> None:
+    """Points the file descriptor of stdout at the null device, so that the output still
+    buffered is dropped when the interpreter flushes it at exit, instead of failing
+    again there with a second message ("Exception ignored ...")."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
