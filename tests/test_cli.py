@@ -968,6 +968,23 @@ def test_empty_field_on_the_command_line(capsys):
     np.testing.assert_allclose(csv_table(out)[1][0], [0, 0, 0.6, 0.8], atol=1e-15)
 
 
+@pytest.mark.xfail(strict=True, reason="core fix pending: quaternion norm overflow")
+@pytest.mark.parametrize(
+    ("rep", "numbers"),
+    [
+        ("quat", ["1.3e308", "1.3e308", "0", "0"]),
+        ("pose", ["1", "2", "3", "1.3e308", "1.3e308", "0", "0"]),
+    ],
+)
+def test_quaternion_whose_norm_overflows(capsys, rep, numbers):
+    """A quaternion whose norm is beyond the float64 range (each entry is not) is the
+    rotation it names, here by π about (1, 1, 0)/√2; not "zero norm"."""
+    rc, out, err = run(capsys, "convert", rep, *numbers, "--to", "matrix", "--csv")
+    assert rc == 0, err
+    R = csv_table(out)[1][0].reshape(3, 3)
+    np.testing.assert_allclose(R, [[0, 1, 0], [1, 0, 0], [0, 0, -1]], atol=1e-15)
+
+
 def test_bad_reflection_line_from_stdin(capsys, monkeypatch):
     """A reflection matrix on stdin is reported with its line number."""
     monkeypatch.setattr(sys, "stdin", io.StringIO("1 0 0 0 1 0 0 0 1\n1 0 0 0 1 0 0 0 -1\n"))
