@@ -13,8 +13,9 @@ representation into the others::
     liekit convert matrix4 --file poses.csv --to pose --to euler:ZYX
 
 Errors in the input print one line, ``liekit: error: <message>``, on stderr and
-exit with status 2. :func:`main` takes ``argv`` and returns the exit status, so
-it can be called in-process.
+exit with status 2 (an output that cannot be written, e.g. to a full disk: status
+1). :func:`main` takes ``argv`` and returns the exit status, so it can be called
+in-process.
 
 The modules: :mod:`._parse` (argument parsing, :class:`CliError`), :mod:`._reprs`
 (the table of representations, one record each), :mod:`._convert` and

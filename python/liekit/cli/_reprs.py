@@ -132,6 +132,10 @@ def _axis_angle(rot, seq, degrees, canonical):
     return np.column_stack([axis, np.reshape(angle, rot.size)]), None
 
 
+def _axis_angle_human(v, seq, flag, unit) -> str:
+    return f"axis-angle ({unit}):\n  axis:{row(v[:3])[6:]}\n  angle:{row(v[3:])[7:]}\n"
+
+
 def _euler(rot, seq, degrees, canonical):
     angles, lock = rot.as_euler(seq, degrees=degrees, return_gimbal_lock=True)
     return angles, np.reshape(lock, rot.size)
@@ -202,15 +206,7 @@ _AXIS_ANGLE = Repr(
     # returns shape (1,) rather than ().
     build=lambda arr, seq, degrees: SO3.from_axis_angle(arr[:, :3], arr[:, 3], degrees=degrees),
     compute=_axis_angle,
-    human=lambda v, seq, flag, unit: (
-        f"axis-angle ({unit}):\n"
-        + "  axis:"
-        + row(v[:3])[6:]
-        + "\n"
-        + "  angle:"
-        + row(v[3:])[7:]
-        + "\n"
-    ),
+    human=_axis_angle_human,
     input_unit=" ({unit})",
     help_args="AX AY AZ ANGLE",
     help_text=("axis of any non-zero norm, angle",),
