@@ -3,7 +3,9 @@ poses), batch CSV, errors."""
 
 from __future__ import annotations
 
+import errno
 import io
+import os
 import shutil
 import subprocess
 import sys
@@ -14,6 +16,7 @@ import pytest
 
 import liekit
 from liekit import SE3, SO3
+from liekit import _tutorial as tut
 from liekit.cli import main
 
 DEG = np.pi / 180
@@ -39,29 +42,13 @@ def nums(values):
     return [repr(float(v)) for v in np.ravel(values)]
 
 
-def rx(a):
-    """Seed eq. 1 by hand."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def ry(b):
-    """Seed eq. 2 by hand."""
-    c, s = np.cos(b), np.sin(b)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def rz(g):
-    """Seed eq. 3 by hand."""
-    c, s = np.cos(g), np.sin(g)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+# The tutorial's eqs. 1-3, as printed.
+rx, ry, rz = tut.rx, tut.ry, tut.rz
 
 
 def rodrigues(axis, angle):
-    """Seed eq. 10 (Rodrigues) by hand."""
-    u = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+    """The tutorial's eq. 10 (Rodrigues) for any non-zero axis."""
+    return tut.rodrigues(np.asarray(axis, float) / np.linalg.norm(axis), angle)
 
 
 def quat_matrix(q):
@@ -151,6 +138,15 @@ def test_tour_runs_and_mentions_each_topic(capsys):
         assert topic in out, topic
     assert "nan" in out  # the seed's eq. 14 at θ = 1e-8
     assert len(out.splitlines()) < 90  # one or two screens
+
+
+@pytest.mark.parametrize("argv", [["tour"], ["--help"], ["tour", "--help"]])
+def test_tour_and_help_name_the_tutorial(capsys, argv):
+    """The tour and the help name the tutorial by its title, never "the seed"."""
+    rc, out, _ = run(capsys, *argv)
+    assert rc == 0
+    assert "tutorial '3D rotation and Lie group'" in " ".join(out.split())
+    assert "seed" not in out.lower()
 
 
 def test_tour_small_angle_and_product_limit_numbers(capsys):
@@ -353,9 +349,7 @@ def test_non_orthogonal_matrix_is_projected_with_a_warning(capsys):
 # ------------------------------------------------------------------ poses
 
 
-def hat(w):
-    """[w]x by hand."""
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+hat = tut.hat  # [w]x by hand
 
 
 def se3_exp_numpy(tau):
@@ -740,6 +734,25 @@ def test_batch_all_columns_and_round_trip_of_csv(capsys, monkeypatch, tmp_path):
     np.testing.assert_allclose(csv_table(text)[1], ROTS.as_rotvec(), atol=1e-14)
 
 
+@pytest.mark.parametrize("header", ["qx,qy,qz,qw\n", ""], ids=["header", "no_header"])
+def test_batch_file_with_a_byte_order_mark(capsys, tmp_path, monkeypatch, header):
+    """A UTF-8 byte-order mark (Excel's "CSV UTF-8") at the start of a file or of
+    stdin is not part of the first field: the header is still recognized."""
+    text = header + "\n".join(",".join(nums(q)) for q in ROTS.as_quat()) + "\n"
+    path = tmp_path / "excel.csv"
+    path.write_text(text, encoding="utf-8-sig")
+    assert path.read_bytes().startswith(b"\xef\xbb\xbf")
+    rc, out, err = run(capsys, "convert", "quat", "--file", path, "--to", "rotvec")
+    assert rc == 0 and err == "", err
+    header_row, data = csv_table(out)
+    assert header_row == ["rotvec_x", "rotvec_y", "rotvec_z"]
+    np.testing.assert_allclose(data, ROTS.as_rotvec(), atol=1e-14)
+    monkeypatch.setattr(sys, "stdin", io.StringIO("\ufeff" + text))
+    rc, out_stdin, err = run(capsys, "convert", "quat", "--file", "-", "--to", "rotvec")
+    assert rc == 0 and err == "", err
+    assert out_stdin == out
+
+
 def test_batch_empty_file_gives_header_only(capsys, tmp_path):
     """A file without rotations gives the header row alone."""
     path = tmp_path / "empty.txt"
@@ -918,6 +931,60 @@ def test_bad_line_in_batch_names_the_line(capsys, tmp_path, content, line, needl
     assert len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize(
+    ("content", "line", "field"),
+    [
+        ("0,0,0,1\n1,,2,3,4\n", 2, 2),  # was read as 1,2,3,4: the later values shifted
+        ("0,0,0,1\n1,,2,3\n", 2, 2),
+        ("qx,qy,qz,qw\n0,0,0,1\n# c\n0, ,0,1,1\n", 4, 2),
+        ("0,0,0,1,\n", 1, 5),
+        (",0,0,0,1\n", 1, 1),
+    ],
+)
+def test_empty_csv_field_is_an_error(capsys, tmp_path, content, line, field):
+    """An empty comma-separated field is an error naming the line and the field, not
+    dropped (which shifted the values after it)."""
+    path = tmp_path / "gaps.csv"
+    path.write_text(content)
+    rc, out, err = run(capsys, "convert", "quat", "--file", path)
+    assert rc == 2 and out == ""
+    assert err == (
+        f"liekit: error: line {line}: field {field} is empty "
+        "(each comma-separated field must hold a number)\n"
+    )
+
+
+def test_empty_field_on_the_command_line(capsys):
+    """On the command line too; a comma next to a space is still only a separator."""
+    rc, out, err = run(capsys, "convert", "quat", "1,,2,3,4")
+    assert rc == 2 and out == ""
+    assert err == (
+        "liekit: error: quat: field 2 is empty (each comma-separated field must hold a number)\n"
+    )
+    rc, out, err = run(
+        capsys, "convert", "quat", "0,", "0,", "0.6,", "0.8", "--to", "quat", "--csv"
+    )
+    assert rc == 0 and err == "", err
+    np.testing.assert_allclose(csv_table(out)[1][0], [0, 0, 0.6, 0.8], atol=1e-15)
+
+
+@pytest.mark.xfail(strict=True, reason="core fix pending: quaternion norm overflow")
+@pytest.mark.parametrize(
+    ("rep", "numbers"),
+    [
+        ("quat", ["1.3e308", "1.3e308", "0", "0"]),
+        ("pose", ["1", "2", "3", "1.3e308", "1.3e308", "0", "0"]),
+    ],
+)
+def test_quaternion_whose_norm_overflows(capsys, rep, numbers):
+    """A quaternion whose norm is beyond the float64 range (each entry is not) is the
+    rotation it names, here by π about (1, 1, 0)/√2; not "zero norm"."""
+    rc, out, err = run(capsys, "convert", rep, *numbers, "--to", "matrix", "--csv")
+    assert rc == 0, err
+    R = csv_table(out)[1][0].reshape(3, 3)
+    np.testing.assert_allclose(R, [[0, 1, 0], [1, 0, 0], [0, 0, -1]], atol=1e-15)
+
+
 def test_bad_reflection_line_from_stdin(capsys, monkeypatch):
     """A reflection matrix on stdin is reported with its line number."""
     monkeypatch.setattr(sys, "stdin", io.StringIO("1 0 0 0 1 0 0 0 1\n1 0 0 0 1 0 0 0 -1\n"))
@@ -927,6 +994,95 @@ def test_bad_reflection_line_from_stdin(capsys, monkeypatch):
         err == "liekit: error: line 2: matrix has det <= 0 (a reflection or singular matrix "
         "is not a rotation)\n"
     )
+
+
+# ------------------------------------------------------------ write errors
+
+
+class FailingStream(io.StringIO):
+    """A stdout whose ``write`` (or only its ``flush``) raises ``exc``."""
+
+    def __init__(self, exc, on_flush=False):
+        super().__init__()
+        self.exc, self.on_flush = exc, on_flush
+
+    def write(self, text):
+        if not self.on_flush:
+            raise self.exc
+        return super().write(text)
+
+    def writelines(self, lines):
+        for text in lines:
+            self.write(text)
+
+    def flush(self):
+        if self.on_flush:
+            raise self.exc
+
+
+WRITE_ARGVS = [
+    ["convert", "quat", "0", "0", "0", "1"],
+    ["convert", "quat", "0", "0", "0", "1", "--csv"],
+    ["tour"],
+]
+
+
+@pytest.mark.parametrize("on_flush", [False, True], ids=["write", "flush"])
+@pytest.mark.parametrize("argv", WRITE_ARGVS, ids=" ".join)
+def test_write_error_is_one_line(capsys, monkeypatch, argv, on_flush):
+    """A full disk (OSError on write, or on the final flush) is one ``liekit: error``
+    line and exit status 1, not a traceback."""
+    full = FailingStream(OSError(errno.ENOSPC, os.strerror(errno.ENOSPC)), on_flush)
+    monkeypatch.setattr(sys, "stdout", full)
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 1
+    assert err == f"liekit: error: cannot write the output: {os.strerror(errno.ENOSPC)}\n"
+
+
+@pytest.mark.parametrize("on_flush", [False, True], ids=["write", "flush"])
+def test_broken_pipe_is_silent(capsys, monkeypatch, on_flush):
+    """A closed pipe (``liekit ... | head``) ends quietly with status 141, as for SIGPIPE."""
+    monkeypatch.setattr(sys, "stdout", FailingStream(BrokenPipeError(errno.EPIPE, "x"), on_flush))
+    assert main(["convert", "rotvec", "0.1", "0.2", "0.3"]) == 141
+    assert capsys.readouterr().err == ""
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize(
+    "argv", [["convert", "euler", "xyz", "10", "20", "30"], ["tour"]], ids=" ".join
+)
+def test_dev_full_as_stdout(argv):
+    """``liekit ... > /dev/full`` in a real process: one line on stderr, status 1, and
+    nothing from the interpreter's own flush at exit."""
+    with open("/dev/full", "w") as full:
+        p = subprocess.run(
+            [sys.executable, "-m", "liekit", *argv],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=60,
+            check=False,
+        )
+    assert p.returncode == 1
+    assert p.stderr == "liekit: error: cannot write the output: No space left on device\n"
+
+
+def test_pipe_closed_early_in_a_real_process(tmp_path):
+    """A batch piped into a reader that stops after one line (``| head -1``): no traceback."""
+    path = tmp_path / "many.txt"
+    path.write_text("0 0 0.6 0.8\n" * 20000)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "liekit", "convert", "quat", "-f", str(path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    first = p.stdout.readline()
+    p.stdout.close()
+    err = p.stderr.read()
+    p.stderr.close()
+    assert p.wait(timeout=60) == 141
+    assert first.startswith(b"qx,qy,qz,qw,") and err == b""
 
 
 # ------------------------------------------------------------ help, version
