@@ -968,7 +968,6 @@ def test_empty_field_on_the_command_line(capsys):
     np.testing.assert_allclose(csv_table(out)[1][0], [0, 0, 0.6, 0.8], atol=1e-15)
 
 
-@pytest.mark.xfail(strict=True, reason="core fix pending: quaternion norm overflow")
 @pytest.mark.parametrize(
     ("rep", "numbers"),
     [

@@ -110,8 +110,18 @@ def test_bad_input_still_raises_clearly(cls):
 
 
 def test_an_element_without_parameters_says_so():
+    # every group is built from parameters (a TypeError without them) ...
+    for cls in GROUPS:
+        with pytest.raises(TypeError):
+            cls()
+        with pytest.raises(TypeError):
+            cls("garbage")
+        with pytest.raises(TypeError):
+            cls(cls.identity().params, foo=1)
+        np.testing.assert_array_equal(cls(cls.identity().params).params, cls.identity().params)
+    # ... and an instance made without __init__ says it holds none
     with pytest.raises(AttributeError, match="holds no parameters"):
-        _ = SE3().params
+        _ = SE3.__new__(SE3).params
 
 
 def test_wrap_refuses_classes_that_are_not_groups():
@@ -129,8 +139,10 @@ def test_results_follow_the_parameter_array():
     q = x.params
     q.flags.writeable = True
     q[:] = [0.0, 0.0, 1.0, 0.0]
-    np.testing.assert_array_equal(x.inverse().params, x._inverse_py().params)
-    np.testing.assert_array_equal(x.log(), x._log_py())
+    from liekit import _core
+
+    np.testing.assert_array_equal(x.inverse().params, _core.inverse(x._gid, q))
+    np.testing.assert_array_equal(x.log(), _core.log(x._gid, q))
 
 
 def test_reassigned_class_is_not_computed_as_the_old_group():

@@ -45,3 +45,23 @@ def test_numpy_is_the_only_runtime_dependency():
 
 def test_version():
     assert liekit.__version__ == metadata.version("liekit")
+
+
+def test_stub_matches_the_operation_table():
+    """Every operation of the compiled table (``_core.OPERATIONS``, generated
+    with the bindings) has a stub with the same parameters and defaults."""
+    tree = ast.parse((PKG / "_core.pyi").read_text())
+    stubs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name, sig in _core.OPERATIONS:
+        assert name in stubs, name
+        a = stubs[name].args
+        names = [x.arg for x in a.args]
+        defaults = [ast.literal_eval(d) for d in a.defaults]
+        want = [p.split("=")[0] for p in sig.split(", ")]
+        want_defaults = [
+            {"None": None, "false": False, "true": True}[p.split("=")[1]]
+            for p in sig.split(", ")
+            if "=" in p
+        ]
+        assert names == want, (name, names, want)
+        assert defaults == want_defaults, (name, defaults, want_defaults)

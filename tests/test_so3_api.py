@@ -449,13 +449,13 @@ def test_bad_out_arrays_raise():
     r = SO3.random(4, rng=32)
     p = np.ones((4, 3))
     for bad in [np.empty((4, 3), np.float32), np.empty((3, 3)), np.empty((4, 3, 2))[..., 0]]:
-        with pytest.raises(ValueError, match="out must be a writeable, C-contiguous f64"):
+        with pytest.raises(ValueError, match="out must be a writeable, C-contiguous, aligned f64"):
             r.act(p, out=bad)
     ro = np.empty((4, 3, 3))
     ro.flags.writeable = False
     with pytest.raises(ValueError, match="writeable"):
         r.as_matrix(out=ro)
-    with pytest.raises(ValueError, match="out must be a writeable, C-contiguous f64"):
+    with pytest.raises(ValueError, match="out must be a writeable, C-contiguous, aligned f64"):
         r.as_euler("xyz", out=np.empty((4, 4)))
     for bad in [np.empty((4, 3)), np.empty((4, 4), np.float32), ro[..., :4, 0]]:
         with pytest.raises(ValueError, match="out must be a writeable float64 array"):
@@ -470,28 +470,19 @@ def test_bad_out_arrays_raise():
         r.act(q, out=q)
 
 
-def test_log_and_as_matrix_come_from_the_base_for_every_non_fast_case():
-    """SO3 has no copies of the base's ``_log_py``/``_as_matrix_py`` (nor unused
-    kernel aliases); the base's versions serve float32, batches, ``out=`` and
-    Jacobians with the SO3 kernels."""
+def test_no_python_copies_of_the_compiled_operations():
+    """The operations live once, in the compiled base ``_core.Element``: no
+    group class (nor the Python base) carries a ``_*_py`` copy of them, and
+    ``_so3`` keeps no unused kernel aliases."""
     import liekit._so3 as mod
-    from liekit import _core
-    from liekit._base import LieGroup
+    from liekit import SE2, SE3, SO2, _core
 
-    assert "_log_py" not in SO3.__dict__ and "_as_matrix_py" not in SO3.__dict__
-    assert SO3._log_py is LieGroup._log_py and SO3._as_matrix_py is LieGroup._as_matrix_py
+    for cls in (SO2, SE2, SO3, SE3):
+        for klass in cls.__mro__:
+            assert not [k for k in vars(klass) if k.endswith("_py")], klass
+        for op in ("compose", "between", "minus", "plus", "inverse", "log", "act", "exp"):
+            assert getattr(cls, op) is getattr(_core.Element, op) or op == "exp"
     assert not hasattr(mod, "_exp")
-    for dtype in DTYPES:
-        for r in [SO3.random((), rng=40, dtype=dtype), SO3.random((2, 3), rng=41, dtype=dtype)]:
-            np.testing.assert_array_equal(r.log(), _core.so3_log(r.params))
-            np.testing.assert_array_equal(r.as_matrix(), _core.so3_as_matrix(r.params))
-            w, j = r.log(jacobians=True)
-            np.testing.assert_array_equal(j, _core.so3_right_jacobian_inv(w))
-            assert j.shape == r.shape + (3, 3) and j.dtype == dtype
-            buf = np.empty(r.shape + (3,), dtype)
-            assert r.log(out=buf) is buf and np.array_equal(buf, w)
-            m = np.empty(r.shape + (3, 3), dtype)
-            assert r.as_matrix(out=m) is m and np.array_equal(m, r.as_matrix())
 
 
 def test_docs_name_the_tutorial_not_the_seed():

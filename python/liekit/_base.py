@@ -1,15 +1,18 @@
 """The batch-of-group-elements machinery every group class shares.
 
 A group class (``SO2``, ``SE2``, ``SO3``, ``SE3``) is a thin subclass of
-:class:`LieGroup` that names its compiled kernels and its parameter layout;
-everything else — batch shape, indexing, broadcasting, dtype rules, exp/log,
-composition, action, matrices, hat/vee, ``repr`` — is written once here.
+:class:`LieGroup` that names its group in the compiled operation table
+(``_core.GROUPS``) and adds its own constructors and conversions; everything
+else — batch shape, indexing, broadcasting, dtype rules, ``repr`` — is written
+once here, and the operations themselves live in the compiled base class
+``_core.Element`` (``crates/liekit-py/src/element.rs``).
 
-Data path of one call: the class passes its stored parameter array (always
-C-contiguous, float32/float64, read-only) straight to a compiled kernel, which
-checks shapes, releases the GIL for large batches, runs one fused loop and
-returns a fresh array. Only if the kernel refuses an input (a list, an integer
-or non-contiguous array, mixed dtypes) is it converted and the call retried.
+Data path of one call: the stored parameter array (always C-contiguous,
+float32/float64, read-only) goes straight to a compiled kernel
+``_core.<op>(gid, ...)``, which checks shapes, releases the GIL for large
+batches, runs one fused loop and returns a fresh array. Only if the kernel
+refuses an input (a list, an integer, unaligned or non-contiguous array, mixed
+dtypes) is it converted and the call retried.
 """
 
 from __future__ import annotations
@@ -32,27 +35,40 @@ from ._common import (
 def call(fn, name: str, *arrays):
     """Calls a core kernel, coercing the inputs only if the core refuses them.
 
-    The core raises ``TypeError`` for anything but C-contiguous float32/float64
-    arrays of one dtype; then the inputs are converted (integers to float64,
-    mixed float types promoted as NumPy does) and the call is repeated.
+    The core raises ``TypeError`` for anything but C-contiguous, aligned
+    float32/float64 arrays of one dtype; then the inputs are converted
+    (integers to float64, mixed float types promoted as NumPy does) and the
+    call is repeated, outside the ``except`` block so an error of the retry is
+    not chained to the refusal.
     """
     try:
         return fn(*arrays)
     except TypeError:
-        arrs = [as_float_array(a, name) for a in arrays]
-        dt = result_dtype(*[a.dtype for a in arrs])
-        return fn(*[a.astype(dt, copy=False) for a in arrs])
+        pass
+    return fn(*_coerce(name, arrays))
+
+
+def _coerce(name: str, arrays) -> list[np.ndarray]:
+    arrs = [as_float_array(a, name) for a in arrays]
+    dt = result_dtype(*[a.dtype for a in arrs])
+    return [a.astype(dt, copy=False) for a in arrs]
+
+
+#: What the second argument of an operation is called in coercion errors.
+_ARG_NAMES = {"act": "points", "act_jac": "points", "plus": "tangent vectors"}
+
+
+def _coerced(op: str, gid: int, *arrays, **kwargs):
+    """The one generic fallback of the compiled methods of ``_core.Element``:
+    ``_core.<op>(gid, *arrays, **kwargs)`` with every array coerced (see
+    :func:`call`). Reached only when the kernel refused its inputs."""
+    name = _ARG_NAMES.get(op.removesuffix("_jac"), "tangent vectors")
+    return getattr(_core, op)(gid, *_coerce(name, arrays), **kwargs)
 
 
 #: ``wrap(cls, params)``: a ``cls`` holding the frozen ``params`` (which must
 #: satisfy the class invariant).
 wrap = _core.wrap
-
-
-def _check_side(side: str) -> str:
-    if side not in ("right", "left"):
-        raise ValueError(f"side must be 'right' or 'left', got {side!r}")
-    return side
 
 
 def _rebuild(cls, params):
@@ -62,19 +78,28 @@ def _rebuild(cls, params):
 class LieGroup(_core.Element):
     """Base class of the group classes: a batch of elements of any shape.
 
-    Subclasses set the class attributes below; see :class:`liekit.SO3` for the
-    user-facing documentation of each method.
+    A subclass names its group (``class SO3(LieGroup, group="SO3")``); the
+    group id and sizes (``dof``, ``param_dim``, ``point_dim``, ``matrix_dim``)
+    are read from the compiled module (``_core.GROUPS``), where the Rust core
+    defines them.
 
-    The compiled base ``_core.Element`` holds the parameters (``_q``) and runs
-    ``a @ b``, ``inverse``, ``log``, ``as_matrix``, ``act`` and ``exp`` itself
-    for one float64 element; every other case comes back to the ``_*_py``
-    methods below.
+    The compiled base ``_core.Element`` holds the parameters (``_q``) and
+    implements the operations: ``a @ b``, :meth:`compose`, :meth:`between`,
+    :meth:`minus`, :meth:`plus`, :meth:`inverse`, :meth:`log`, :meth:`exp`,
+    :meth:`act`, :meth:`as_matrix` and :meth:`adjoint`, for one element
+    (float64 or float32) without Python code, for batches through the core's
+    batch kernels, with ``jacobians=True`` through the core's fused
+    Jacobian kernels. Only input that needs coercion comes back to Python
+    (:func:`_coerced`).
+
+    Every operation broadcasts batch shapes with NumPy's rules; mixed
+    float32/float64 operands are promoted to float64 first.
     """
 
     __slots__ = ()
-    #: Group id the compiled base dispatches on (0 SO2, 1 SE2, 2 SO3, 3 SE3).
+    #: Group id the compiled base dispatches on (an index of ``_core.GROUPS``).
     _gid: int
-    # NumPy defers binary operators to us (so `G @ ndarray` is a TypeError).
+    # NumPy defers binary operators to us (so `ndarray @ G` reaches __rmatmul__).
     __array_ufunc__ = None
 
     #: Degrees of freedom (tangent dimension).
@@ -88,38 +113,19 @@ class LieGroup(_core.Element):
     _identity_params: tuple
     _param_name = "parameters"
     _tangent_name = "tangent vectors"
-    # compiled kernels (builtins do not bind, so class attributes work as is)
-    _k_exp = _k_log = _k_compose = _k_inverse = _k_act = None
-    _k_as_matrix = _k_from_matrix = _k_from_params = _k_hat = _k_vee = None
-    _k_adjoint = _k_ad = _k_rjac = _k_rjac_inv = _k_ljac = _k_ljac_inv = _k_act_jac = None
-    _k_between = _k_minus = None
 
-    @classmethod
-    def _bind(cls, prefix: str, from_params: str = "from_params") -> None:
-        """Sets the compiled kernels ``_core.{prefix}_*`` on the class."""
-        k = {
-            "_k_exp": "exp",
-            "_k_log": "log",
-            "_k_compose": "compose",
-            "_k_inverse": "inverse",
-            "_k_act": "act",
-            "_k_as_matrix": "as_matrix",
-            "_k_from_matrix": "from_matrix",
-            "_k_from_params": from_params,
-            "_k_hat": "hat",
-            "_k_vee": "vee",
-            "_k_adjoint": "adjoint",
-            "_k_ad": "ad",
-            "_k_rjac": "right_jacobian",
-            "_k_rjac_inv": "right_jacobian_inv",
-            "_k_ljac": "left_jacobian",
-            "_k_ljac_inv": "left_jacobian_inv",
-            "_k_act_jac": "act_jacobians",
-            "_k_between": "between",
-            "_k_minus": "minus",
-        }
-        for attr, name in k.items():
-            setattr(cls, attr, getattr(_core, f"{prefix}_{name}"))
+    def __init_subclass__(cls, group: str | None = None, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if group is not None:
+            info = _core.GROUPS[group]
+            cls._gid = info["gid"]
+            cls.dof = info["dof"]
+            cls.param_dim = info["param_dim"]
+            cls.point_dim = info["point_dim"]
+            cls.matrix_dim = info["matrix_dim"]
+
+    def __init__(self, params):
+        self._q = type(self).from_params(params)._q
 
     def __reduce__(self):
         return (_rebuild, (type(self), np.asarray(self._q)))
@@ -137,23 +143,13 @@ class LieGroup(_core.Element):
     @classmethod
     def from_params(cls, params):
         """Elements from stored parameters ``(..., param_dim)``; the rotation part
-        is normalized (any finite non-zero scale); NaN/inf or zero-norm raise."""
+        is normalized (any finite non-zero scale, norms beyond the float maximum
+        included); NaN/inf or zero-norm raise, naming the first bad index."""
         r = _core.from_params_one(cls, params)
         if r is not None:
             return r
-        return wrap(cls, call(cls._k_from_params, cls._param_name, params))
-
-    @classmethod
-    def _exp_py(cls, tangent, jacobians: bool = False):
-        """:meth:`exp` (the compiled base's) for all but one float64 element."""
-        try:
-            p = cls._k_exp(tangent)
-        except TypeError:
-            p = call(cls._k_exp, cls._tangent_name, tangent)
-        x = wrap(cls, p)
-        if not jacobians:
-            return x
-        return x, cls.right_jacobian(tangent)
+        gid = cls._gid
+        return wrap(cls, call(lambda p: _core.from_params(gid, p), cls._param_name, params))
 
     @classmethod
     def from_matrix(cls, matrix, assume_valid: bool = False):
@@ -165,12 +161,16 @@ class LieGroup(_core.Element):
         ``[0, …, 0, 1]`` (to 16 eps). ``assume_valid=True`` skips the checks.
         Errors name the index of the first bad matrix.
         """
-        kernel = cls._k_from_matrix
-        return wrap(cls, call(lambda m: kernel(m, assume_valid), "matrices", matrix))
+        gid = cls._gid
+        return wrap(
+            cls, call(lambda m: _core.from_matrix(gid, m, assume_valid), "matrices", matrix)
+        )
 
     @classmethod
     def concatenate(cls, elements, axis: int = 0):
-        """Joins batches along an existing batch axis (as ``np.concatenate``)."""
+        """Joins batches along an existing batch axis (as ``np.concatenate``).
+        Mixed float32/float64 batches give float64, the float32 elements
+        renormalized after the cast."""
         elements = list(elements)
         if not elements:
             raise ValueError("concatenate needs at least one batch")
@@ -183,7 +183,7 @@ class LieGroup(_core.Element):
         if not -nd <= axis < nd:
             raise ValueError(f"concatenate: axis {axis} is out of range for {nd} batch axes")
         dt = result_dtype(*[r._q.dtype for r in elements])
-        p = np.concatenate([r._q.astype(dt, copy=False) for r in elements], axis=axis % nd)
+        p = np.concatenate([r.astype(dt)._q for r in elements], axis=axis % nd)
         return wrap(cls, freeze(p))
 
     # ---------------------------------------------------------------- outputs
@@ -213,149 +213,33 @@ class LieGroup(_core.Element):
         """float64 or float32."""
         return self._q.dtype
 
-    def _log_py(self, jacobians: bool = False, out=None):
-        """:meth:`log` (the compiled base's) for all but one float64 element."""
-        tau = self._k_log(self._q) if out is None else self._k_log(self._q, out)
-        if not jacobians:
-            return tau
-        return tau, self._k_rjac_inv(tau)
-
-    def _as_matrix_py(self, out=None) -> np.ndarray:
-        """:meth:`as_matrix` (the compiled base's) for all but one float64 element."""
-        return self._k_as_matrix(self._q) if out is None else self._k_as_matrix(self._q, out)
-
     # ------------------------------------------------------------- operations
 
-    def _check_same_group(self, other, what: str):
-        if not isinstance(other, LieGroup) or other._k_compose is not self._k_compose:
-            raise TypeError(f"{what} expects a {type(self).__name__}, got {type(other).__name__}")
+    #: Alias of :meth:`inverse`.
+    inv = _core.Element.inverse
+    #: Alias of :meth:`act`.
+    apply = _core.Element.act
 
-    def compose(self, other, jacobians: bool = False):
-        """Group product ``self ∘ other`` (``other`` applied first); ``self @ other``.
-        Batch shapes broadcast; mixed float32/float64 gives float64.
+    def __mul__(self, other):
+        raise TypeError(
+            f"'*' is not defined for {type(self).__name__}: compose elements with "
+            "'a @ b' (or a.compose(b)); transform points with a.act(points)"
+        )
 
-        With ``jacobians=True`` returns ``(Z, J_self, J_other)``:
-        ``J_self = Ad(other⁻¹)``, ``J_other = I`` (right perturbations; Solà et
-        al. 2018, Sec. IV-B), each ``(..., dof, dof)`` of the broadcast shape.
-        """
-        self._check_same_group(other, "compose")
-        z = wrap(type(self), call(self._k_compose, self._param_name, self._q, other._q))
-        if not jacobians:
-            return z
-        return z, self._bcast(other.inverse().adjoint(), z.shape), self._eye(z)
+    __rmul__ = __mul__
 
-    def _matmul_py(self, other):
-        """``self @ other`` (the compiled base's) for all but one float64 element."""
-        if not isinstance(other, LieGroup) or other._k_compose is not self._k_compose:
-            return NotImplemented
-        try:
-            p = self._k_compose(self._q, other._q)
-        except TypeError:
-            p = call(self._k_compose, self._param_name, self._q, other._q)
-        return wrap(type(self), p)
-
-    def _inverse_py(self, jacobians: bool = False):
-        """:meth:`inverse` (the compiled base's) for all but one float64 element."""
-        r = wrap(type(self), self._k_inverse(self._q))
-        if not jacobians:
-            return r
-        return r, -self.adjoint()
-
-    def inv(self, jacobians: bool = False):
-        """Alias of :meth:`inverse`."""
-        return self.inverse(jacobians=jacobians)
-
-    def _act_py(self, points, jacobians: bool = False, out=None):
-        """:meth:`act` (the compiled base's) for all but one float64 element."""
-        if jacobians:
-            return self._act_jacobians(points)
-        if out is not None:
-            k = self._k_act
-            return call(lambda q, p: k(q, p, out), "points", self._q, points)
-        try:
-            return self._k_act(self._q, points)
-        except TypeError:
-            return call(self._k_act, "points", self._q, points)
-
-    def apply(self, points, jacobians: bool = False, out=None):
-        """Alias of :meth:`act`."""
-        return self.act(points, jacobians=jacobians, out=out)
-
-    def _act_jacobians(self, points):
-        out = call(self._k_act_jac, "points", self._q, points)
-        n, d = self.point_dim, self.dof
-        shape = out.shape[:-1]
-        y = out[..., :n]
-        jg = out[..., n : n + n * d].reshape(shape + (n, d))
-        jp = out[..., n + n * d :].reshape(shape + (n, n))
-        return y, jg, jp
-
-    def between(self, other, jacobians: bool = False):
-        """``self⁻¹ ∘ other``: the motion from ``self`` to ``other``.
-
-        With ``jacobians=True`` returns ``(Z, J_self, J_other)`` with
-        ``J_self = −Ad(Z⁻¹)`` and ``J_other = I``.
-        """
-        self._check_same_group(other, "between")
-        z = wrap(type(self), call(self._k_between, self._param_name, self._q, other._q))
-        if not jacobians:
-            return z
-        return z, -z.inverse().adjoint(), self._eye(z)
-
-    def plus(self, tangent, side: str = "right", jacobians: bool = False):
-        """``X ⊕ τ``: ``X ∘ Exp(τ)`` (``side="right"``) or ``Exp(τ) ∘ X`` (``"left"``).
-
-        With ``jacobians=True`` returns ``(Y, J_X, J_τ)``: right plus
-        ``J_X = Ad(Exp(τ))⁻¹``, ``J_τ = J_r(τ)``; left plus ``J_X = I``,
-        ``J_τ = Ad(Y⁻¹) J_l(τ)`` (right perturbations of ``X`` and ``Y``).
-        """
-        side = _check_side(side)
-        e = type(self).exp(tangent)
-        y = self @ e if side == "right" else e @ self
-        if not jacobians:
-            return y
-        if side == "right":
-            jx = self._bcast(e.inverse().adjoint(), y.shape)
-            jt = self._bcast(type(self).right_jacobian(tangent), y.shape)
-        else:
-            jx = self._eye(y)
-            jt = np.matmul(y.inverse().adjoint(), type(self).left_jacobian(tangent))
-        return y, jx, jt
-
-    def minus(self, other, side: str = "right", jacobians: bool = False):
-        """``X ⊖ Y``: ``Log(Y⁻¹ ∘ X)`` (``side="right"``) or ``Log(X ∘ Y⁻¹)``
-        (``"left"``), so that ``other.plus(self.minus(other, side), side)``
-        equals ``self``.
-
-        With ``jacobians=True`` returns ``(τ, J_X, J_Y)``: right minus
-        ``J_X = J_r⁻¹(τ)``, ``J_Y = −J_l⁻¹(τ)``; left minus
-        ``J_X = J_r⁻¹(τ) Ad(Y)``, ``J_Y = −J_r⁻¹(τ) Ad(Y)``.
-        """
-        side = _check_side(side)
-        self._check_same_group(other, "minus")
-        k, left = self._k_minus, side == "left"
-        tau = call(lambda a, b: k(a, b, left), self._param_name, self._q, other._q)
-        if not jacobians:
-            return tau
-        if side == "right":
-            jx = self._k_rjac_inv(tau)
-            jy = -self._k_ljac_inv(tau)
-        else:
-            jx = np.matmul(self._k_rjac_inv(tau), other.adjoint())
-            jy = -jx
-        return tau, jx, jy
-
-    def adjoint(self) -> np.ndarray:
-        """The adjoint matrices ``Ad(X)`` ``(..., dof, dof)``:
-        ``X ∘ Exp(τ) = Exp(Ad(X) τ) ∘ X``. SO3: ``R``; SE3: ``[[R, [t]×R], [0, R]]``;
-        SO2: ``1``; SE2: ``[[R, −[1]×t], [0, 1]]``."""
-        return self._k_adjoint(self._q)
+    def __rmatmul__(self, other):
+        raise TypeError(
+            f"array @ {type(self).__name__}: '@' composes group elements; "
+            "transform points with element.act(points)"
+        )
 
     @classmethod
     def ad(cls, tangent) -> np.ndarray:
         """The small adjoint ``ad(τ)`` ``(..., dof, dof)``: ``ad(a) @ b`` is the Lie
         bracket ``[a, b]``. SO3: ``[ω]×``; SE3: ``[[[φ]×, [ρ]×], [0, [φ]×]]``."""
-        return call(cls._k_ad, "tangent vectors", tangent)
+        gid = cls._gid
+        return call(lambda v: _core.ad(gid, v), "tangent vectors", tangent)
 
     @classmethod
     def right_jacobian(cls, tangent) -> np.ndarray:
@@ -363,13 +247,15 @@ class LieGroup(_core.Element):
         ``Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)``. SO3 (Solà et al. eq. 143):
         ``I − (1 − cos θ)/θ² [τ]× + (θ − sin θ)/θ³ [τ]×²``, coefficients exact to
         rounding at every θ (series where the closed forms cancel)."""
-        return call(cls._k_rjac, "tangent vectors", tangent)
+        gid = cls._gid
+        return call(lambda v: _core.right_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
     def left_jacobian(cls, tangent) -> np.ndarray:
         """The left Jacobian ``J_l(τ) = J_r(−τ)``:
         ``Exp(τ + δ) ≈ Exp(J_l(τ) δ) ∘ Exp(τ)`` (SE3's ``V`` for SO3)."""
-        return call(cls._k_ljac, "tangent vectors", tangent)
+        gid = cls._gid
+        return call(lambda v: _core.left_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
     def right_jacobian_inv(cls, tangent) -> np.ndarray:
@@ -377,21 +263,14 @@ class LieGroup(_core.Element):
         SO3 (eq. 144): ``I + ½[τ]× + (1 − (θ/2)cot(θ/2))/θ² [τ]×²``. Finite for every
         rotation angle θ < 2π (so for every principal log); at θ = 2π, where
         ``J_r`` is singular, the entries are huge or infinite, never NaN."""
-        return call(cls._k_rjac_inv, "tangent vectors", tangent)
+        gid = cls._gid
+        return call(lambda v: _core.right_jacobian_inv(gid, v), "tangent vectors", tangent)
 
     @classmethod
     def left_jacobian_inv(cls, tangent) -> np.ndarray:
         """The inverse left Jacobian ``J_l⁻¹(τ) = J_r⁻¹(−τ)``."""
-        return call(cls._k_ljac_inv, "tangent vectors", tangent)
-
-    def _eye(self, z) -> np.ndarray:
-        e = np.zeros(z.shape + (self.dof, self.dof), dtype=z.dtype)
-        e[..., np.arange(self.dof), np.arange(self.dof)] = 1
-        return e
-
-    @staticmethod
-    def _bcast(j: np.ndarray, shape) -> np.ndarray:
-        return np.array(np.broadcast_to(j, tuple(shape) + j.shape[-2:]))
+        gid = cls._gid
+        return call(lambda v: _core.left_jacobian_inv(gid, v), "tangent vectors", tangent)
 
     def isclose(self, other, atol: float | None = None):
         """Whether ``‖Log(self⁻¹ ∘ other)‖ ≤ atol`` for each element.
@@ -400,23 +279,26 @@ class LieGroup(_core.Element):
         tangent mixes translation (in the input's units) and rotation (radians).
         Returns a bool array of the broadcast shape (a NumPy bool for one element).
         """
-        self._check_same_group(other, "isclose")
         if atol is None:
-            both32 = self.dtype == np.float32 and other.dtype == np.float32
+            both32 = self.dtype == np.float32 and getattr(other, "dtype", None) == np.float32
             atol = 1e-4 if both32 else 1e-9
         d = np.linalg.norm(self.between(other).log(), axis=-1)
         return d <= atol
 
     @classmethod
     def hat(cls, tangent) -> np.ndarray:
-        """Lie algebra matrices ``(..., n, n)`` of tangent vectors ``(..., dof)``."""
-        return call(cls._k_hat, "vectors", tangent)
+        """Lie algebra matrices ``(..., n, n)`` of tangent vectors ``(..., dof)``
+        (NaN or infinite entries raise, as for every function of tangents)."""
+        gid = cls._gid
+        return call(lambda v: _core.hat(gid, v), "vectors", tangent)
 
     @classmethod
     def vee(cls, matrix) -> np.ndarray:
         """Tangent vectors ``(..., dof)`` of ``(..., n, n)`` Lie algebra matrices,
-        the inverse of :meth:`hat` (for non-algebra input, of its algebra part)."""
-        return call(cls._k_vee, "matrices", matrix)
+        the inverse of :meth:`hat` (for non-algebra input, of its algebra part);
+        NaN or infinite entries raise."""
+        gid = cls._gid
+        return call(lambda m: _core.vee(gid, m), "matrices", matrix)
 
     # --------------------------------------------------------- batch handling
 
@@ -450,7 +332,9 @@ class LieGroup(_core.Element):
         if self._q.ndim == 1:
             raise TypeError(f"a single {type(self).__name__} (shape ()) cannot be indexed")
         p = self._q.copy()
-        p[index_with_tail(idx, 1)] = value._q
+        # a value of the other dtype is converted (renormalized; an overflowing
+        # cast raises) before it is stored
+        p[index_with_tail(idx, 1)] = value.astype(p.dtype)._q
         self._q = freeze(p)
 
     def reshape(self, *shape):
@@ -460,11 +344,14 @@ class LieGroup(_core.Element):
         return wrap(type(self), self._q.reshape(tuple(shape) + (self.param_dim,)))
 
     def astype(self, dtype):
-        """A copy in ``dtype`` (float32 or float64), renormalized after rounding."""
+        """A copy in ``dtype`` (float32 or float64), renormalized after rounding;
+        a value that overflows the new dtype raises ``ValueError``."""
         dt = check_dtype(dtype)
         if dt == self._q.dtype:
             return self
-        return wrap(type(self), self._k_from_params(self._q.astype(dt)))
+        with np.errstate(over="ignore"):
+            p = self._q.astype(dt)
+        return wrap(type(self), _core.from_params(self._gid, p))
 
     _repr_field = "params"
 
@@ -489,15 +376,23 @@ class SEBase(LieGroup):
     _rotation: type
 
     @classmethod
-    def _from_parts(cls, rot_params: np.ndarray, translation):
-        """Elements from unit rotation parameters and translations ``(..., n)``,
-        broadcast together; non-finite translations raise (naming the index)."""
+    def _from_parts(cls, rotation, translation, dtype=None):
+        """Elements from a rotation batch (of ``cls._rotation``) and translations
+        ``(..., n)``, broadcast together, in ``dtype`` (default: NumPy's
+        promotion of both). The rotation is converted with :meth:`astype`
+        (renormalized); non-finite translations, also after the cast, raise
+        naming the index."""
         n = cls.point_dim
         t = as_float_array(translation, "translations")
         if t.ndim == 0 or t.shape[-1] != n:
             raise ValueError(f"translations must have shape (..., {n}), got {t.shape}")
         check_finite(t, "translation", 1)
-        dt = result_dtype(rot_params.dtype, t.dtype)
+        dt = result_dtype(rotation.dtype, t.dtype) if dtype is None else check_dtype(dtype)
+        rot_params = rotation.astype(dt)._q
+        if t.dtype != dt:
+            with np.errstate(over="ignore"):
+                t = t.astype(dt)
+            check_finite(t, f"translation (as {dt})", 1)
         try:
             shape = np.broadcast_shapes(rot_params.shape[:-1], t.shape[:-1])
         except ValueError:
@@ -518,12 +413,13 @@ class SEBase(LieGroup):
             raise TypeError(
                 f"rotation must be an {cls._rotation.__name__}, got {type(rotation).__name__}"
             )
-        return cls._from_parts(rotation.params, translation)
+        return cls._from_parts(rotation, translation)
 
     @classmethod
     def from_translation(cls, translation):
-        """Pure translations ``(..., n)``."""
-        return cls._from_parts(np.asarray(cls._rotation._identity_params), translation)
+        """Pure translations ``(..., n)``, in the translations' dtype."""
+        t = as_float_array(translation, "translations")
+        return cls._from_parts(cls._rotation.identity(dtype=t.dtype), t)
 
     def rotation(self):
         """The rotation part, of the matching SO(n) class and the same shape."""
@@ -536,9 +432,11 @@ class SEBase(LieGroup):
 
     @classmethod
     def random(cls, shape=(), rng=None, dtype=np.float64, scale: float = 1.0):
-        """Uniform (Haar) rotations with translations drawn ``N(0, scale²)`` per axis."""
+        """Uniform (Haar) rotations with translations drawn ``N(0, scale²)`` per
+        axis, in ``dtype``."""
         shape = normalize_shape(shape)
         dt = check_dtype(dtype)
         g = make_rng(rng)
         r = cls._rotation.random(shape, rng=g, dtype=dt)
-        return cls._from_parts(r.params, scale * g.standard_normal(shape + (cls.point_dim,)))
+        t = scale * g.standard_normal(shape + (cls.point_dim,))
+        return cls._from_parts(r, t, dtype=dt)

@@ -19,7 +19,7 @@ from ._so2 import SO2
 __all__ = ["SE2"]
 
 
-class SE2(SEBase):
+class SE2(SEBase, group="SE2"):
     """A batch of rigid motions of the plane, of any batch shape.
 
     Parameters ``[cos θ, sin θ, tx, ty]`` (shape ``shape + (4,)``); tangent
@@ -40,11 +40,6 @@ class SE2(SEBase):
 
     __slots__ = ()
     _rotation = SO2
-    dof = 3
-    matrix_dim = 3
-    point_dim = 2
-    param_dim = 4
-    _gid = 1
     _identity_params = (1.0, 0.0, 0.0, 0.0)
 
     @classmethod
@@ -72,8 +67,5 @@ class SE2(SEBase):
         """``[x, y, θ]`` per element, shape ``(..., 3)``, θ in ``(−π, π]``."""
         out = np.empty(self.shape + (3,), dtype=self.dtype)
         out[..., :2] = self._q[..., 2:]
-        out[..., 2] = _core.so2_log(np.ascontiguousarray(self._q[..., :2]))[..., 0]
+        out[..., 2] = _core.log(SO2._gid, np.ascontiguousarray(self._q[..., :2]))[..., 0]
         return out
-
-
-SE2._bind("se2")

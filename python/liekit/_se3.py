@@ -11,7 +11,7 @@ from ._so3 import SO3
 __all__ = ["SE3"]
 
 
-class SE3(SEBase):
+class SE3(SEBase, group="SE3"):
     """A batch of rigid motions of 3-space, of any batch shape.
 
     Parameters ``[qx, qy, qz, qw, tx, ty, tz]`` (a unit quaternion, scalar last,
@@ -36,12 +36,4 @@ class SE3(SEBase):
 
     __slots__ = ()
     _rotation = SO3
-    dof = 6
-    matrix_dim = 4
-    point_dim = 3
-    param_dim = 7
-    _gid = 3
     _identity_params = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
-
-
-SE3._bind("se3")

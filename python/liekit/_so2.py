@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _core
 from ._base import LieGroup, call, wrap
 from ._common import as_float_array, check_dtype, make_rng, normalize_shape
 
 __all__ = ["SO2"]
 
 
-class SO2(LieGroup):
+class SO2(LieGroup, group="SO2"):
     """A batch of rotations of the plane, of any batch shape.
 
     Parameters ``[cos θ, sin θ]`` (shape ``shape + (2,)``); tangent ``[θ]``
@@ -33,11 +34,6 @@ class SO2(LieGroup):
     """
 
     __slots__ = ()
-    dof = 1
-    matrix_dim = 2
-    point_dim = 2
-    param_dim = 2
-    _gid = 0
     _identity_params = (1.0, 0.0)
 
     @classmethod
@@ -47,13 +43,13 @@ class SO2(LieGroup):
         if degrees:
             theta = np.deg2rad(theta)
         try:
-            return wrap(cls, call(cls._k_exp, "angles", theta[..., None]))
+            return wrap(cls, call(lambda v: _core.exp(cls._gid, v), "angles", theta[..., None]))
         except ValueError as e:  # the kernel names its input "tangent vector"
             raise ValueError(str(e).replace("tangent vector", "angle", 1)) from None
 
     def as_angle(self, degrees: bool = False):
         """Angles in ``(−π, π]``, shape ``(...)`` (a NumPy scalar for one element)."""
-        a = self._k_log(self._q)[..., 0]
+        a = _core.log(self._gid, self._q)[..., 0]
         if degrees:
             a = np.rad2deg(a)
         return a[()] if a.ndim == 0 else a
@@ -64,7 +60,4 @@ class SO2(LieGroup):
         shape = normalize_shape(shape)
         dt = check_dtype(dtype)
         theta = make_rng(rng).uniform(-np.pi, np.pi, size=shape + (1,))
-        return wrap(cls, cls._k_exp(np.ascontiguousarray(theta, dtype=dt)))
-
-
-SO2._bind("so2")
+        return wrap(cls, _core.exp(cls._gid, np.ascontiguousarray(theta, dtype=dt)))

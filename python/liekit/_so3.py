@@ -24,7 +24,10 @@ from ._common import (
 
 __all__ = ["SO3", "GimbalLockWarning"]
 
-_from_quat = _core.so3_from_quat
+
+def _from_quat(q):
+    return _core.from_params(SO3._gid, q)
+
 
 _SCALAR_FIRST = [3, 0, 1, 2]  # [x, y, z, w] -> [w, x, y, z]
 _SCALAR_LAST = [1, 2, 3, 0]  # [w, x, y, z] -> [x, y, z, w]
@@ -61,7 +64,7 @@ def _euler_seq_problem(seq: str) -> str | None:
     )
 
 
-class SO3(LieGroup):
+class SO3(LieGroup, group="SO3"):
     """A batch of rotations of 3-space, of any batch shape.
 
     An ``SO3`` of shape ``()`` is one rotation; of shape ``(N,)``, ``(N, M)``, …
@@ -102,11 +105,6 @@ class SO3(LieGroup):
 
     __slots__ = ()
 
-    dof = 3
-    matrix_dim = 3
-    point_dim = 3
-    param_dim = 4
-    _gid = 2
     _identity_params = (0.0, 0.0, 0.0, 1.0)
     _param_name = "quaternions"
     _tangent_name = "rotation vectors"
@@ -178,8 +176,10 @@ class SO3(LieGroup):
             turned into a rotation), or ``max |MᵀM − I| > 0.1``; the message names
             the index of the first bad matrix.
         """
-        kernel = _core.so3_from_matrix
-        return wrap(cls, call(lambda m: kernel(m, assume_valid), "matrices", matrix))
+        gid = cls._gid
+        return wrap(
+            cls, call(lambda m: _core.from_matrix(gid, m, assume_valid), "matrices", matrix)
+        )
 
     @classmethod
     def from_rotvec(cls, rotvec, degrees: bool = False) -> SO3:
@@ -419,7 +419,7 @@ class SO3(LieGroup):
         π and divides 0 by 0 at both ends.) At θ = π exactly either sign is
         correct; the stored quaternion's sign picks one.
         """
-        v = _core.so3_log(self._q) if out is None else _core.so3_log(self._q, out)
+        v = _core.log(self._gid, self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
 
     def as_axis_angle(self, degrees: bool = False):
@@ -483,6 +483,3 @@ class SO3(LieGroup):
         if out is not None:
             return _core.so3_magnitude(self._q, out)
         return scalar_or_array(_core.so3_magnitude(self._q))
-
-
-SO3._bind("so3", from_params="from_quat")

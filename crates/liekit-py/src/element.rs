@@ -15,12 +15,12 @@
 //! 3 SE3) on every call; a class without it always takes the Python path.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::PyAttributeError;
+use pyo3::exceptions::{PyAttributeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyTuple, PyType};
+use pyo3::types::{PyDict, PyTuple, PyType};
 
-use crate::groups as g;
-use liekit::{LieGroup, Real, Se2, Se3, So2, So3};
+use liekit::lie::Array;
+use liekit::{LieGroup, Real};
 
 /// The most parameters of any group (SE3: quaternion + translation).
 const MAXP: usize = 7;
@@ -28,53 +28,34 @@ const MAXP: usize = 7;
 /// parameters.
 const NONE: u8 = u8::MAX;
 
-/// Runs `$body` with `$G` the group of `$gid` over the scalar `$T` and
-/// `$P, $D, $N, $M` its parameter, tangent, point and matrix dimensions;
-/// `$none` for an unknown group.
-macro_rules! per_group {
-    ($gid:expr, $T:ty, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {{
-        macro_rules! arm {
-            ($group:ident, $p:literal, $d:literal, $n:literal, $m:literal) => {{
+/// Runs `$body` with `$G` the group of `$gid` over `f32` (when `$f32`) or
+/// `f64`; `$none` for an unknown group.
+macro_rules! with_one {
+    ($f32:expr, $gid:expr, $G:ident => $body:expr, else $none:expr) => {
+        crate::ops::with_group!($gid, Gr => {
+            if $f32 {
                 #[allow(dead_code)]
-                type $G = $group<$T>;
-                #[allow(dead_code)]
-                const $P: usize = $p;
-                #[allow(dead_code)]
-                const $D: usize = $d;
-                #[allow(dead_code)]
-                const $N: usize = $n;
-                #[allow(dead_code)]
-                const $M: usize = $m;
+                type $G = <Gr as crate::ops::Group>::Of<f32>;
                 $body
-            }};
-        }
-        match $gid {
-            0 => arm!(So2, 2, 1, 2, 2),
-            1 => arm!(Se2, 4, 3, 2, 3),
-            2 => arm!(So3, 4, 3, 3, 3),
-            3 => arm!(Se3, 7, 6, 3, 4),
-            _ => $none,
-        }
-    }};
-}
-
-/// [`per_group!`] for the scalar type of `$f32` (`true`: float32).
-macro_rules! per_group_dt {
-    ($f32:expr, $gid:expr, $T:ident, $G:ident, $P:ident, $D:ident, $N:ident, $M:ident => $body:expr, else $none:expr) => {
-        if $f32 {
-            #[allow(dead_code)]
-            type $T = f32;
-            per_group!($gid, f32, $G, $P, $D, $N, $M => $body, else $none)
-        } else {
-            #[allow(dead_code)]
-            type $T = f64;
-            per_group!($gid, f64, $G, $P, $D, $N, $M => $body, else $none)
-        }
+            } else {
+                #[allow(dead_code)]
+                type $G = <Gr as crate::ops::Group>::Of<f64>;
+                $body
+            }
+        }, else $none)
     };
 }
 
 fn param_count(gid: u8) -> usize {
-    per_group!(gid, f64, _G, P, _D, _N, _M => P, else 0)
+    with_one!(false, gid, G => G::PARAMS, else 0)
+}
+
+fn dof(gid: u8) -> usize {
+    with_one!(false, gid, G => G::DOF, else 0)
+}
+
+fn point_dim(gid: u8) -> usize {
+    with_one!(false, gid, G => G::POINT_DIM, else 0)
 }
 
 /// The base class of `liekit.SO2`, `SE2`, `SO3` and `SE3` (see the module
@@ -138,7 +119,7 @@ fn class_gid(cls: &Bound<'_, PyType>) -> u8 {
     cls.getattr(pyo3::intern!(cls.py(), "_gid"))
         .and_then(|v| v.extract::<u8>())
         .ok()
-        .filter(|&g| g <= 3)
+        .filter(|&g| g < crate::ops::N_GROUPS)
         .unwrap_or(NONE)
 }
 
@@ -250,19 +231,6 @@ fn mat_array<'py, T: numpy::Element + Copy>(
     a.into_any()
 }
 
-/// `true` when a `jacobians=` argument asks for the plain result.
-fn plain(j: &Option<Bound<'_, PyAny>>) -> bool {
-    match j {
-        None => true,
-        Some(v) => v.is(PyBool::new(v.py(), false).as_any()),
-    }
-}
-
-/// The `jacobians=` value to pass on to the Python path.
-fn jac_arg<'py>(py: Python<'py>, j: Option<Bound<'py, PyAny>>) -> Bound<'py, PyAny> {
-    j.unwrap_or_else(|| PyBool::new(py, false).to_owned().into_any())
-}
-
 /// Parameters of type `T` padded with zeros to [`MAXP`] float64 entries.
 fn pad<T: Real>(x: &[T], f32: bool) -> One {
     let mut p = [0.0; MAXP];
@@ -272,66 +240,72 @@ fn pad<T: Real>(x: &[T], f32: bool) -> One {
     (p, f32)
 }
 
-/// The first `K` entries of `x` as `T` (exact: they were `T` values).
-fn arr<T: Real, const K: usize>(x: &[f64]) -> [T; K] {
-    core::array::from_fn(|i| T::from_f64(x[i]))
+/// An array `A` of `T` from float64 values (exact: they were `T` values).
+fn arr<T: Real, A: Array<T>>(x: &[f64]) -> A {
+    let mut a = A::zeroed();
+    for (d, s) in a.as_mut().iter_mut().zip(x) {
+        *d = T::from_f64(*s);
+    }
+    a
 }
 
-// The batch kernels of each group (index = group id), called directly for the
-// cases the one-element paths do not take, so a batch pays no Python frame.
-type K1 = for<'py> fn(Python<'py>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>;
-type K2 =
-    for<'py> fn(Python<'py>, &Bound<'py, PyAny>, &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>>;
-type K1o = for<'py> fn(
-    Python<'py>,
-    &Bound<'py, PyAny>,
-    Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>>;
-type K2o = for<'py> fn(
-    Python<'py>,
-    &Bound<'py, PyAny>,
-    &Bound<'py, PyAny>,
-    Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>>;
-const EXP: [K1; 4] = [g::so2_exp, g::se2_exp, g::so3_exp, g::se3_exp];
-const INVERSE: [K1; 4] = [
-    g::so2_inverse,
-    g::se2_inverse,
-    g::so3_inverse,
-    g::se3_inverse,
-];
-const COMPOSE: [K2; 4] = [
-    g::so2_compose,
-    g::se2_compose,
-    g::so3_compose,
-    g::se3_compose,
-];
-const LOG: [K1o; 4] = [g::so2_log, g::se2_log, g::so3_log, g::se3_log];
-const AS_MATRIX: [K1o; 4] = [
-    g::so2_as_matrix,
-    g::se2_as_matrix,
-    g::so3_as_matrix,
-    g::se3_as_matrix,
-];
-const ACT: [K2o; 4] = [g::so2_act, g::se2_act, g::so3_act, g::se3_act];
+/// The element of `G` with the inline parameters `p`.
+fn el<G: LieGroup>(p: &[f64]) -> G {
+    G::from_params_unchecked(&arr::<G::Scalar, G::Params>(p))
+}
 
 /// The result of a batch kernel, or `None` when it refused its inputs with a
-/// `TypeError` (dtype, layout): the Python path then coerces and retries.
+/// `TypeError` (dtype, layout): the caller then coerces and retries.
 fn direct<'py>(
     py: Python<'py>,
     r: PyResult<Bound<'py, PyAny>>,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
     match r {
         Ok(v) => Ok(Some(v)),
-        Err(e) if e.is_instance_of::<pyo3::exceptions::PyTypeError>(py) => Ok(None),
+        Err(e) if e.is_instance_of::<PyTypeError>(py) => Ok(None),
         Err(e) => Err(e),
     }
 }
 
-/// The parameter array of `obj` (built from inline parameters if needed;
-/// `None` if it holds none).
-fn array_of<'py>(obj: &Bound<'py, Element>) -> Option<Bound<'py, PyAny>> {
-    Element::get_q(obj).ok().map(|a| a.into_bound(obj.py()))
+/// The one generic fallback: `liekit._base._coerced(op, gid, *args, **kw)`
+/// converts every array-like argument (integers to float64, promotion of
+/// mixed float types, contiguous copies) and calls `_core.<op>` again.
+fn coerced<'py>(
+    py: Python<'py>,
+    op: &str,
+    gid: u8,
+    args: &[&Bound<'py, PyAny>],
+    kw: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let f = py
+        .import(pyo3::intern!(py, "liekit._base"))?
+        .getattr(pyo3::intern!(py, "_coerced"))?;
+    let mut all: Vec<Bound<'py, PyAny>> = vec![
+        op.into_pyobject(py)?.into_any(),
+        gid.into_pyobject(py)?.into_any(),
+    ];
+    all.extend(args.iter().map(|a| (*a).clone()));
+    f.call(PyTuple::new(py, all)?, kw)
+}
+
+/// A kernel called on arrays, falling back to [`coerced`].
+fn kernel<'py>(
+    py: Python<'py>,
+    op: &str,
+    gid: u8,
+    args: &[&Bound<'py, PyAny>],
+    kw: Option<&Bound<'py, PyDict>>,
+    k: impl FnOnce() -> PyResult<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    match direct(py, k())? {
+        Some(r) => Ok(r),
+        None => coerced(py, op, gid, args, kw),
+    }
+}
+
+/// The parameter array of `obj` (built from inline parameters if needed).
+fn array_of<'py>(obj: &Bound<'py, Element>) -> PyResult<Bound<'py, PyAny>> {
+    Element::get_q(obj).map(|a| a.into_bound(obj.py()))
 }
 
 /// An element of class `t` holding the frozen array `q` (a kernel's output).
@@ -340,10 +314,83 @@ fn new_with_array<'py>(
     q: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let obj = new_of(t)?;
-    {
-        obj.borrow_mut().arr = Some(q.unbind());
-    }
+    obj.borrow_mut().arr = Some(q.unbind());
     Ok(obj.into_any())
+}
+
+/// A kernel's tuple `(params, J, …)` with the params wrapped as an element.
+fn wrap_first<'py>(t: &Bound<'py, PyType>, r: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let items: Vec<Bound<'py, PyAny>> = r.cast_into::<PyTuple>()?.iter().collect();
+    let mut out = Vec::with_capacity(items.len());
+    for (i, x) in items.into_iter().enumerate() {
+        out.push(if i == 0 { new_with_array(t, x)? } else { x });
+    }
+    Ok(PyTuple::new(t.py(), out)?.into_any())
+}
+
+/// `side=` as `left`: `"right"` → false, `"left"` → true.
+fn left_side(side: &str) -> PyResult<bool> {
+    match side {
+        "right" => Ok(false),
+        "left" => Ok(true),
+        _ => Err(PyValueError::new_err(format!(
+            "side must be 'right' or 'left', got '{side}'"
+        ))),
+    }
+}
+
+/// `other` as an element of the same group as `slf` (else a `TypeError`
+/// naming both classes).
+fn same_group<'py>(
+    slf: &Bound<'py, Element>,
+    other: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<Bound<'py, Element>> {
+    let name = |x: &Bound<'py, PyAny>| {
+        x.get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default()
+    };
+    match other.cast::<Element>() {
+        Ok(o) if gid_of(o) == gid_of(slf) && gid_of(slf) != NONE => Ok(o.clone()),
+        _ => Err(PyTypeError::new_err(format!(
+            "{what} expects a {}, got {}",
+            name(slf.as_any()),
+            name(other)
+        ))),
+    }
+}
+
+/// The parameters of `a` and `b` when both are single elements of group `g`
+/// of one dtype.
+fn single_pair(
+    a: &Bound<'_, Element>,
+    b: &Bound<'_, Element>,
+    g: u8,
+) -> Option<(One, [f64; MAXP])> {
+    let (x, fx) = single(a, g)?;
+    let (y, fy) = single(b, g)?;
+    (fx == fy).then_some(((x, fx), y))
+}
+
+/// `(element, arrays…)` for one element with its Jacobians.
+fn tuple_of<'py>(py: Python<'py>, items: Vec<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyTuple::new(py, items)?.into_any())
+}
+
+/// A `d × d` (or `r × c`) matrix array of one element's Jacobian.
+fn jac_array<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    data: &[T],
+) -> PyResult<Bound<'py, PyAny>> {
+    // SAFETY: every element is written just below, before the array is shared.
+    let a = unsafe { PyArray2::<T>::new(py, [rows, cols], false) };
+    // SAFETY: fresh, contiguous, not shared yet.
+    unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
+    Ok(a.into_any())
 }
 
 /// An element of class `cls` (a subclass of `Element`) holding the frozen
@@ -371,10 +418,23 @@ pub(crate) fn from_params_one<'py>(
     let Some((p, f32)) = vector(x, param_count(g), true) else {
         return Ok(None);
     };
-    let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
-        G::from_params(&arr::<T, P>(&p)).ok().map(|e| pad(&e.params(), f32))
-    }, else None);
+    let r = with_one!(f32, g, G => from_params_of::<G>(&p, f32), else None);
     r.map(|r| new_inline(cls, g, r)).transpose()
+}
+
+/// `from_params` of one element, padded; `None` if it is invalid.
+fn from_params_of<G: LieGroup>(p: &[f64], f32: bool) -> Option<One> {
+    G::from_params(&arr::<G::Scalar, G::Params>(p))
+        .ok()
+        .map(|e| pad(e.params().as_ref(), f32))
+}
+
+fn tangent_of<G: LieGroup>(v: &[f64]) -> G::Tangent {
+    arr::<G::Scalar, G::Tangent>(v)
+}
+
+fn point_of<G: LieGroup>(v: &[f64]) -> G::Point {
+    arr::<G::Scalar, G::Point>(v)
 }
 
 #[pymethods]
@@ -422,104 +482,209 @@ impl Element {
         self.inline_gid = NONE;
     }
 
-    /// Group product `self ∘ other` (`other` applied first), broadcast over
-    /// batch shapes; see `compose`.
+    /// `self @ other`: the group product (see `compose`). `@` between an
+    /// element and an array is a `TypeError` that says to use `act`.
     fn __matmul__<'py>(
         slf: &Bound<'py, Self>,
         other: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        if let Ok(o) = other.cast::<Element>() {
-            let g = gid_of(slf);
-            if g == gid_of(o) {
-                if let (Some((a, fa)), Some((b, fb))) = (single(slf, g), single(o, g)) {
-                    if fa == fb {
-                        let r = per_group_dt!(fa, g, T, G, P, _D, _N, _M => {
-                            let x = G::from_params_unchecked(&arr::<T, P>(&a));
-                            let y = G::from_params_unchecked(&arr::<T, P>(&b));
-                            Some(pad(&x.compose(&y).params(), fa))
-                        }, else None);
-                        if let Some(r) = r {
-                            return new_inline(&slf.get_type(), g, r);
-                        }
-                    }
-                }
-                if let (Some(k), Some(qa), Some(qb)) =
-                    (COMPOSE.get(g as usize), array_of(slf), array_of(o))
-                {
-                    if let Some(q) = direct(slf.py(), k(slf.py(), &qa, &qb))? {
-                        return new_with_array(&slf.get_type(), q);
-                    }
-                }
-            }
-        }
-        slf.call_method1(pyo3::intern!(slf.py(), "_matmul_py"), (other,))
-    }
-
-    /// The group inverse. With `jacobians=True` returns `(X⁻¹, −Ad(X))`.
-    #[pyo3(signature = (jacobians=None))]
-    fn inverse<'py>(
-        slf: &Bound<'py, Self>,
-        jacobians: Option<Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        if plain(&jacobians) {
-            let g = gid_of(slf);
-            if let Some((a, f32)) = single(slf, g) {
-                let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
-                    Some(pad(&G::from_params_unchecked(&arr::<T, P>(&a)).inverse().params(), f32))
-                }, else None);
-                if let Some(r) = r {
-                    return new_inline(&slf.get_type(), g, r);
-                }
-            }
-            if let (Some(k), Some(q)) = (INVERSE.get(g as usize), array_of(slf)) {
-                if let Some(r) = direct(slf.py(), k(slf.py(), &q))? {
-                    return new_with_array(&slf.get_type(), r);
-                }
-            }
-        }
         let py = slf.py();
-        slf.call_method1(pyo3::intern!(py, "_inverse_py"), (jac_arg(py, jacobians),))
+        if other.cast::<Element>().is_err() {
+            let arraylike = other.cast::<numpy::PyUntypedArray>().is_ok()
+                || other.cast::<pyo3::types::PyList>().is_ok()
+                || other.cast::<PyTuple>().is_ok();
+            if arraylike {
+                let n = slf.get_type().name()?;
+                return Err(PyTypeError::new_err(format!(
+                    "{n} @ array: `@` composes group elements; transform points with .act(points)"
+                )));
+            }
+            return Ok(py.NotImplemented().into_bound(py));
+        }
+        Element::compose(slf, other, false)
     }
 
-    /// The logarithm map: tangent vectors `(..., dof)` (principal value).
-    ///
-    /// With `jacobians=True` returns `(τ, J)` with `J = J_r⁻¹(τ)`:
-    /// `Log(X Exp(δ)) ≈ τ + J δ`. `out`: an optional C-contiguous array of the
-    /// result's shape and dtype to write into (it is returned). The formulas
-    /// per group are in docs/groups.md (SO3: `θ = 2 atan2(‖v‖, |w|)`,
-    /// `ω = sign(w) θ v/‖v‖`, a series for small `‖v‖`).
-    #[pyo3(signature = (jacobians=None, out=None))]
+    /// Group product `self ∘ other` (`other` applied first); see the Python
+    /// class for the documentation.
+    #[pyo3(signature = (other, jacobians=false))]
+    fn compose<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        Element::pair_op(slf, other, jacobians, "compose")
+    }
+
+    /// `self⁻¹ ∘ other`; see the Python class for the documentation.
+    #[pyo3(signature = (other, jacobians=false))]
+    fn between<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        Element::pair_op(slf, other, jacobians, "between")
+    }
+
+    /// `self ⊖ other`; see the Python class for the documentation.
+    #[pyo3(signature = (other, side="right", jacobians=false))]
+    fn minus<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+        side: &str,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let left = left_side(side)?;
+        let o = same_group(slf, other, "minus")?;
+        let g = gid_of(slf);
+        if let Some(((a, f32), b)) = single_pair(slf, &o, g) {
+            return with_one!(f32, g, G => {
+                let (x, y) = (el::<G>(&a), el::<G>(&b));
+                if !jacobians {
+                    let t = if left { x.minus_left(&y) } else { x.minus_right(&y) };
+                    Ok(vec_array(py, t.as_ref()))
+                } else {
+                    let (t, jx, jy) = if left { x.minus_left_jac(&y) } else { x.minus_right_jac(&y) };
+                    let d = G::DOF;
+                    tuple_of(py, vec![vec_array(py, t.as_ref()), jac_array(py, d, d, jx.as_ref())?, jac_array(py, d, d, jy.as_ref())?])
+                }
+            }, else unreachable!());
+        }
+        let (qa, qb) = (array_of(slf)?, array_of(&o)?);
+        let kw = PyDict::new(py);
+        kw.set_item("left", left)?;
+        if jacobians {
+            kernel(py, "minus_jac", g, &[&qa, &qb], Some(&kw), || {
+                crate::ops::minus_jac(py, g, &qa, &qb, left)
+            })
+        } else {
+            kernel(py, "minus", g, &[&qa, &qb], Some(&kw), || {
+                crate::ops::minus(py, g, &qa, &qb, left)
+            })
+        }
+    }
+
+    /// `self ⊕ tangent`; see the Python class for the documentation.
+    #[pyo3(signature = (tangent, side="right", jacobians=false))]
+    fn plus<'py>(
+        slf: &Bound<'py, Self>,
+        tangent: &Bound<'py, PyAny>,
+        side: &str,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let left = left_side(side)?;
+        let g = gid_of(slf);
+        let t = slf.get_type();
+        if let Some((a, f32)) = single(slf, g) {
+            if let Some((v, vf32)) = vector(tangent, dof(g), true) {
+                if vf32 == f32 {
+                    return with_one!(f32, g, G => {
+                        let x = el::<G>(&a);
+                        let tau = tangent_of::<G>(&v);
+                        if !jacobians {
+                            let y = if left { x.plus_left(&tau) } else { x.plus_right(&tau) };
+                            new_inline(&t, g, pad(y.params().as_ref(), f32))
+                        } else {
+                            let (y, jx, jt) = if left { x.plus_left_jac(&tau) } else { x.plus_right_jac(&tau) };
+                            let d = G::DOF;
+                            tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jac_array(py, d, d, jx.as_ref())?, jac_array(py, d, d, jt.as_ref())?])
+                        }
+                    }, else unreachable!());
+                }
+            }
+        }
+        let q = array_of(slf)?;
+        let kw = PyDict::new(py);
+        kw.set_item("left", left)?;
+        if jacobians {
+            let r = kernel(py, "plus_jac", g, &[&q, tangent], Some(&kw), || {
+                crate::ops::plus_jac(py, g, &q, tangent, left)
+            })?;
+            wrap_first(&t, r)
+        } else {
+            let r = kernel(py, "plus", g, &[&q, tangent], Some(&kw), || {
+                crate::ops::plus(py, g, &q, tangent, left)
+            })?;
+            new_with_array(&t, r)
+        }
+    }
+
+    /// The group inverse (with `jacobians=True`: `(X⁻¹, −Ad(X))`).
+    #[pyo3(signature = (jacobians=false))]
+    fn inverse<'py>(slf: &Bound<'py, Self>, jacobians: bool) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let g = gid_of(slf);
+        let t = slf.get_type();
+        if let Some((a, f32)) = single(slf, g) {
+            return with_one!(f32, g, G => {
+                let x = el::<G>(&a);
+                if !jacobians {
+                    new_inline(&t, g, pad(x.inverse().params().as_ref(), f32))
+                } else {
+                    let (y, j) = x.inverse_jac();
+                    let d = G::DOF;
+                    tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jac_array(py, d, d, j.as_ref())?])
+                }
+            }, else Err(no_group()));
+        }
+        let q = array_of(slf)?;
+        if jacobians {
+            let r = kernel(py, "inverse_jac", g, &[&q], None, || {
+                crate::ops::inverse_jac(py, g, &q)
+            })?;
+            wrap_first(&t, r)
+        } else {
+            let r = kernel(py, "inverse", g, &[&q], None, || {
+                crate::ops::inverse(py, g, &q)
+            })?;
+            new_with_array(&t, r)
+        }
+    }
+
+    /// The logarithm map: tangent vectors `(..., dof)` (principal value);
+    /// with `jacobians=True`, `(τ, J_r⁻¹(τ))`; `out`: an array to write into.
+    #[pyo3(signature = (jacobians=false, out=None))]
     fn log<'py>(
         slf: &Bound<'py, Self>,
-        jacobians: Option<Bound<'py, PyAny>>,
+        jacobians: bool,
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        if plain(&jacobians) {
-            let g = gid_of(slf);
-            if out.is_none() {
-                if let Some((a, f32)) = single(slf, g) {
-                    let r = per_group_dt!(f32, g, T, G, P, _D, _N, _M => {
-                        Some(vec_array(py, &G::from_params_unchecked(&arr::<T, P>(&a)).log()))
-                    }, else None);
-                    if let Some(r) = r {
-                        return Ok(r);
+        let g = gid_of(slf);
+        if jacobians && out.is_some() {
+            return Err(PyValueError::new_err(
+                "log: out= is not supported with jacobians=True",
+            ));
+        }
+        if out.is_none() {
+            if let Some((a, f32)) = single(slf, g) {
+                return with_one!(f32, g, G => {
+                    let x = el::<G>(&a);
+                    if !jacobians {
+                        Ok(vec_array(py, x.log().as_ref()))
+                    } else {
+                        let (t, j) = x.log_jac();
+                        let d = G::DOF;
+                        tuple_of(py, vec![vec_array(py, t.as_ref()), jac_array(py, d, d, j.as_ref())?])
                     }
-                }
-            }
-            if let (Some(k), Some(q)) = (LOG.get(g as usize), array_of(slf)) {
-                if let Some(r) = direct(py, k(py, &q, out.as_ref()))? {
-                    return Ok(r);
-                }
+                }, else Err(no_group()));
             }
         }
-        let out = out.unwrap_or_else(|| py.None().into_bound(py));
-        slf.call_method1(pyo3::intern!(py, "_log_py"), (jac_arg(py, jacobians), out))
+        let q = array_of(slf)?;
+        if jacobians {
+            return kernel(py, "log_jac", g, &[&q], None, || {
+                crate::ops::log_jac(py, g, &q)
+            });
+        }
+        let kw = PyDict::new(py);
+        kw.set_item("out", out.as_ref())?;
+        kernel(py, "log", g, &[&q], Some(&kw), || {
+            crate::ops::log(py, g, &q, out.as_ref())
+        })
     }
 
-    /// Matrix representations, shape `(..., matrix_dim, matrix_dim)`; `out`: an
-    /// optional C-contiguous array of that shape and dtype to fill. SO3:
-    /// `R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²`.
+    /// Matrix representations `(..., n, n)`; `out`: an array to fill.
     #[pyo3(signature = (out=None))]
     fn as_matrix<'py>(
         slf: &Bound<'py, Self>,
@@ -529,107 +694,175 @@ impl Element {
         let g = gid_of(slf);
         if out.is_none() {
             if let Some((a, f32)) = single(slf, g) {
-                let r = per_group_dt!(f32, g, T, G, P, _D, _N, M => {
-                    let m = G::from_params_unchecked(&arr::<T, P>(&a)).to_matrix();
-                    Some(mat_array(py, M, m.as_ref()))
-                }, else None);
-                if let Some(r) = r {
-                    return Ok(r);
-                }
+                return with_one!(f32, g, G => {
+                    let m = el::<G>(&a).to_matrix();
+                    Ok(mat_array(py, G::MATRIX_DIM, m.as_ref()))
+                }, else Err(no_group()));
             }
         }
-        if let (Some(k), Some(q)) = (AS_MATRIX.get(g as usize), array_of(slf)) {
-            if let Some(r) = direct(py, k(py, &q, out.as_ref()))? {
-                return Ok(r);
-            }
-        }
-        let out = out.unwrap_or_else(|| py.None().into_bound(py));
-        slf.call_method1(pyo3::intern!(py, "_as_matrix_py"), (out,))
+        let q = array_of(slf)?;
+        let kw = PyDict::new(py);
+        kw.set_item("out", out.as_ref())?;
+        kernel(py, "as_matrix", g, &[&q], Some(&kw), || {
+            crate::ops::as_matrix(py, g, &q, out.as_ref())
+        })
     }
 
-    /// The group action on points `(..., point_dim)`; batch shapes broadcast;
-    /// the result dtype is NumPy's promotion of both (integers become float64).
-    ///
-    /// With `jacobians=True` returns `(p', J_self, J_point)`: `J_self`
-    /// `(..., point_dim, dof)` for a right perturbation of the element (SO3:
-    /// `−R[p]×`; SE3: `[R, −R[p]×]`; SO2: `R[1]×p`; SE2: `[R, R[1]×p]`) and
-    /// `J_point = R` `(..., point_dim, point_dim)`. `out`: an optional
-    /// C-contiguous array of the result's shape and dtype to write into (it
-    /// may be `points` itself, for an in-place update).
-    #[pyo3(signature = (points, jacobians=None, out=None))]
+    /// The adjoint matrices `Ad(X)` `(..., dof, dof)`.
+    fn adjoint<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let g = gid_of(slf);
+        if let Some((a, f32)) = single(slf, g) {
+            return with_one!(f32, g, G => {
+                let d = G::DOF;
+                jac_array(py, d, d, el::<G>(&a).adjoint().as_ref())
+            }, else Err(no_group()));
+        }
+        let q = array_of(slf)?;
+        kernel(py, "adjoint", g, &[&q], None, || {
+            crate::ops::adjoint(py, g, &q)
+        })
+    }
+
+    /// The group action on points `(..., point_dim)`, broadcast; with
+    /// `jacobians=True`, `(p', J_self, J_point)`; `out`: an array to write
+    /// into (it may be `points` itself).
+    #[pyo3(signature = (points, jacobians=false, out=None))]
     fn act<'py>(
         slf: &Bound<'py, Self>,
         points: &Bound<'py, PyAny>,
-        jacobians: Option<Bound<'py, PyAny>>,
+        jacobians: bool,
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        if plain(&jacobians) {
-            let g = gid_of(slf);
-            let one = if out.is_none() { single(slf, g) } else { None };
-            if let Some((a, f32)) = one {
-                let r = per_group_dt!(f32, g, T, G, P, _D, N, M => {
-                    match vector(points, N, false) {
-                        // same dtype only: mixed dtypes promote (Python path)
-                        Some((p, pf32)) if pf32 == f32 => {
-                            // as the kernel's one-element path: through the matrix
-                            let x = G::from_params_unchecked(&arr::<T, P>(&a));
-                            let m = x.to_matrix();
-                            Some(vec_array(py, &g::act_one::<_, T, N, M>(&x, m.as_ref(), &arr::<T, N>(&p))))
+        let g = gid_of(slf);
+        if jacobians && out.is_some() {
+            return Err(PyValueError::new_err(
+                "act: out= is not supported with jacobians=True",
+            ));
+        }
+        if out.is_none() {
+            if let (Some((a, f32)), Some((p, pf32))) =
+                (single(slf, g), vector(points, point_dim(g), false))
+            {
+                if pf32 == f32 {
+                    return with_one!(f32, g, G => {
+                        let x = el::<G>(&a);
+                        let v = point_of::<G>(&p);
+                        if !jacobians {
+                            Ok(vec_array(py, x.act(&v).as_ref()))
+                        } else {
+                            let (y, jx, jp) = x.act_jac(&v);
+                            let n = G::POINT_DIM;
+                            tuple_of(py, vec![vec_array(py, y.as_ref()), jac_array(py, n, G::DOF, jx.as_ref())?, jac_array(py, n, n, jp.as_ref())?])
                         }
-                        _ => None,
-                    }
-                }, else None);
-                if let Some(r) = r {
-                    return Ok(r);
-                }
-            }
-            if let (Some(k), Some(q)) = (ACT.get(g as usize), array_of(slf)) {
-                if let Some(r) = direct(py, k(py, &q, points, out.as_ref()))? {
-                    return Ok(r);
+                    }, else Err(no_group()));
                 }
             }
         }
-        let out = out.unwrap_or_else(|| py.None().into_bound(py));
-        slf.call_method1(
-            pyo3::intern!(py, "_act_py"),
-            (points, jac_arg(py, jacobians), out),
-        )
+        let q = array_of(slf)?;
+        if jacobians {
+            return kernel(py, "act_jac", g, &[&q, points], None, || {
+                crate::ops::act_jac(py, g, &q, points)
+            });
+        }
+        let kw = PyDict::new(py);
+        kw.set_item("out", out.as_ref())?;
+        kernel(py, "act", g, &[&q, points], Some(&kw), || {
+            crate::ops::act(py, g, &q, points, out.as_ref())
+        })
     }
 
-    /// The exponential map: tangent vectors `(..., dof)` → elements (for SO3
-    /// the rotation vectors of seed eqs. 8–10, as `from_rotvec`).
-    ///
-    /// With `jacobians=True` returns `(X, J)` with `J = J_r(τ)`
-    /// `(..., dof, dof)`, the right Jacobian: `Exp(τ + δ) ≈ Exp(τ) Exp(J δ)`.
+    /// The exponential map: tangent vectors `(..., dof)` → elements; with
+    /// `jacobians=True`, `(X, J_r(τ))`.
     #[classmethod]
-    #[pyo3(signature = (tangent, jacobians=None))]
+    #[pyo3(signature = (tangent, jacobians=false))]
     fn exp<'py>(
         cls: &Bound<'py, PyType>,
         tangent: &Bound<'py, PyAny>,
-        jacobians: Option<Bound<'py, PyAny>>,
+        jacobians: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = cls.py();
-        if plain(&jacobians) {
-            let g = class_gid(cls);
-            let dof = per_group!(g, f64, _G, _P, D, _N, _M => D, else 0);
-            if let Some((t, f32)) = vector(tangent, dof, true) {
-                let r = per_group_dt!(f32, g, T, G, _P, D, _N, _M => {
-                    Some(pad(&G::exp(&arr::<T, D>(&t)).params(), f32))
-                }, else None);
-                if let Some(r) = r {
-                    return new_inline(cls, g, r);
+        let g = class_gid(cls);
+        if let Some((v, f32)) = vector(tangent, dof(g), true) {
+            return with_one!(f32, g, G => {
+                let tau = tangent_of::<G>(&v);
+                if !jacobians {
+                    new_inline(cls, g, pad(G::exp(&tau).params().as_ref(), f32))
+                } else {
+                    let (x, j) = G::exp_jac(&tau);
+                    let d = G::DOF;
+                    tuple_of(py, vec![new_inline(cls, g, pad(x.params().as_ref(), f32))?, jac_array(py, d, d, j.as_ref())?])
                 }
-            }
-            if let Some(k) = EXP.get(g as usize) {
-                if let Some(q) = direct(py, k(py, tangent))? {
-                    return new_with_array(cls, q);
-                }
-            }
+            }, else Err(no_group()));
         }
-        cls.call_method1(
-            pyo3::intern!(py, "_exp_py"),
-            (tangent, jac_arg(py, jacobians)),
-        )
+        if g == NONE {
+            return Err(no_group());
+        }
+        if jacobians {
+            let r = kernel(py, "exp_jac", g, &[tangent], None, || {
+                crate::ops::exp_jac(py, g, tangent)
+            })?;
+            wrap_first(cls, r)
+        } else {
+            let r = kernel(py, "exp", g, &[tangent], None, || {
+                crate::ops::exp(py, g, tangent)
+            })?;
+            new_with_array(cls, r)
+        }
     }
+}
+
+impl Element {
+    /// compose and between: one element inline, else the batch kernel, else
+    /// the coerced kernel.
+    fn pair_op<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+        op: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let o = same_group(slf, other, op)?;
+        let g = gid_of(slf);
+        let t = slf.get_type();
+        let between = op == "between";
+        if let Some(((a, f32), b)) = single_pair(slf, &o, g) {
+            return with_one!(f32, g, G => {
+                let (x, y) = (el::<G>(&a), el::<G>(&b));
+                if !jacobians {
+                    let z = if between { x.between(&y) } else { x.compose(&y) };
+                    new_inline(&t, g, pad(z.params().as_ref(), f32))
+                } else {
+                    let (z, ja, jb) = if between { x.between_jac(&y) } else { x.compose_jac(&y) };
+                    let d = G::DOF;
+                    tuple_of(py, vec![new_inline(&t, g, pad(z.params().as_ref(), f32))?, jac_array(py, d, d, ja.as_ref())?, jac_array(py, d, d, jb.as_ref())?])
+                }
+            }, else unreachable!());
+        }
+        let (qa, qb) = (array_of(slf)?, array_of(&o)?);
+        let r = match (between, jacobians) {
+            (false, false) => kernel(py, "compose", g, &[&qa, &qb], None, || {
+                crate::ops::compose(py, g, &qa, &qb)
+            }),
+            (true, false) => kernel(py, "between", g, &[&qa, &qb], None, || {
+                crate::ops::between(py, g, &qa, &qb)
+            }),
+            (false, true) => kernel(py, "compose_jac", g, &[&qa, &qb], None, || {
+                crate::ops::compose_jac(py, g, &qa, &qb)
+            }),
+            (true, true) => kernel(py, "between_jac", g, &[&qa, &qb], None, || {
+                crate::ops::between_jac(py, g, &qa, &qb)
+            }),
+        }?;
+        if jacobians {
+            wrap_first(&t, r)
+        } else {
+            new_with_array(&t, r)
+        }
+    }
+}
+
+fn no_group() -> PyErr {
+    PyTypeError::new_err("this class is not a liekit group class")
 }

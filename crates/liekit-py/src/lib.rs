@@ -6,7 +6,7 @@
 //! `ValueError` naming the first bad index.
 
 mod element;
-mod groups;
+mod ops;
 
 use liekit::batch::{self, BadElement};
 use liekit::euler::{self, EulerSeq};
@@ -26,12 +26,12 @@ impl Float for f32 {}
 impl Float for f64 {}
 
 #[derive(Clone, Copy)]
-enum Dtype {
+pub(crate) enum Dtype {
     F32,
     F64,
 }
 
-fn dtype_of(x: &Bound<'_, PyAny>, name: &str) -> PyResult<Dtype> {
+pub(crate) fn dtype_of(x: &Bound<'_, PyAny>, name: &str) -> PyResult<Dtype> {
     if x.cast::<PyArrayDyn<f64>>().is_ok() {
         Ok(Dtype::F64)
     } else if x.cast::<PyArrayDyn<f32>>().is_ok() {
@@ -93,9 +93,12 @@ impl<'a, 'py, T: Float> Input<'a, 'py, T> {
                 fmt_shape(shape)
             )));
         }
-        if !arr.is_c_contiguous() {
-            // a TypeError: the Python layer then makes a contiguous copy and retries
-            return Err(PyTypeError::new_err(format!("{name} must be C-contiguous")));
+        if !arr.is_c_contiguous() || !aligned(arr.as_any()) {
+            // a TypeError: the Python layer then makes an aligned, contiguous
+            // copy and retries
+            return Err(PyTypeError::new_err(format!(
+                "{name} must be C-contiguous and aligned"
+            )));
         }
         let batch = &shape[..shape.len() - k];
         Ok(Input { arr, batch })
@@ -146,12 +149,32 @@ fn bad(what: &str, shape: &[usize], e: BadElement) -> PyErr {
     PyValueError::new_err(format!("{what}{at} {}", e.reason))
 }
 
+/// The broadcast of two batch shapes (a `ValueError` if they do not).
+fn broadcast(a: &[usize], b: &[usize]) -> PyResult<Vec<usize>> {
+    if a == b {
+        Ok(a.to_vec())
+    } else {
+        batch::broadcast_shapes(a, b).map_err(shape_err)
+    }
+}
+
 fn shape_err(e: batch::ShapeMismatch) -> PyErr {
     PyValueError::new_err(format!(
         "batch shapes {} and {} do not broadcast together",
         fmt_shape(&e.a),
         fmt_shape(&e.b)
     ))
+}
+
+/// Whether an array's data is aligned for its dtype (NumPy's `ALIGNED` flag).
+fn aligned(a: &Bound<'_, PyAny>) -> bool {
+    match a.cast::<numpy::PyUntypedArray>() {
+        // SAFETY: reading the flags of a live array.
+        Ok(u) => unsafe {
+            (*u.as_array_ptr()).fields.flags & numpy::npyffi::NPY_ARRAY_ALIGNED != 0
+        },
+        Err(_) => false,
+    }
 }
 
 /// Marks an array read-only (the parameter arrays held by group objects).
@@ -171,16 +194,39 @@ fn freeze_any(a: Bound<'_, PyAny>) -> Bound<'_, PyAny> {
     a
 }
 
+/// Outputs of at least this many bytes are allocated through `numpy.empty`,
+/// which raises `MemoryError` when the memory cannot be had (rust-numpy's
+/// allocation panics instead); smaller ones directly (≈ 0.1 µs cheaper).
+const BIG_ALLOC: usize = 1 << 26;
+
+/// A fresh C-contiguous array of shape `batch + tail`: `MemoryError` if it
+/// cannot be allocated, `ValueError` if its size overflows.
 fn new_out<'py, T: Float>(
     py: Python<'py>,
     batch: &[usize],
     tail: &[usize],
-) -> Bound<'py, PyArrayDyn<T>> {
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let mut shape = batch.to_vec();
     shape.extend_from_slice(tail);
+    let bytes = shape
+        .iter()
+        .try_fold(std::mem::size_of::<T>(), |n, &d| n.checked_mul(d))
+        .filter(|&n| n <= isize::MAX as usize)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "the result of shape {} is too large to allocate",
+                fmt_shape(&shape)
+            ))
+        })?;
+    if bytes >= BIG_ALLOC {
+        let np = py.import(pyo3::intern!(py, "numpy"))?;
+        let dt = numpy::dtype::<T>(py);
+        let a = np.call_method1(pyo3::intern!(py, "empty"), (shape, dt))?;
+        return Ok(a.cast_into::<PyArrayDyn<T>>()?);
+    }
     // SAFETY: every element is written by the kernel before the array is returned
     // (kernels that stop early on a bad element make the call raise instead).
-    unsafe { PyArrayDyn::<T>::new(py, shape, false) }
+    Ok(unsafe { PyArrayDyn::<T>::new(py, shape, false) })
 }
 
 #[allow(clippy::mut_from_ref)]
@@ -256,13 +302,13 @@ fn out_array<'py, T: Float>(
     inputs: &[&Bound<'py, PyAny>],
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let Some(o) = out else {
-        return Ok(new_out::<T>(py, batch, tail));
+        return new_out::<T>(py, batch, tail);
     };
     let mut shape = batch.to_vec();
     shape.extend_from_slice(tail);
     let want = || {
         format!(
-            "out must be a writeable, C-contiguous {} array of shape {}",
+            "out must be a writeable, C-contiguous, aligned {} array of shape {}",
             std::any::type_name::<T>(),
             fmt_shape(&shape)
         )
@@ -273,7 +319,11 @@ fn out_array<'py, T: Float>(
     // SAFETY: reading the flags of a live array.
     let writeable =
         unsafe { (*arr.as_array_ptr()).fields.flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0 };
-    if arr.shape() != shape.as_slice() || !arr.is_c_contiguous() || !writeable {
+    if arr.shape() != shape.as_slice()
+        || !arr.is_c_contiguous()
+        || !writeable
+        || !aligned(arr.as_any())
+    {
         return Err(PyValueError::new_err(want()));
     }
     let start = arr.data() as usize;
@@ -335,7 +385,7 @@ fn so3_elemental<'py>(
     with_float!(angle, "angles", T => {
         let inp = Input::<T>::new(angle, "angles", &[])?;
         check_finite("angle", &inp, 1)?;
-        let out = new_out::<T>(py, inp.batch, &[4]);
+        let out = new_out::<T>(py, inp.batch, &[4])?;
         let o = out_slice(&out);
         let data = inp.data();
         run(py, inp.len(), || batch::map::<T, 1, 4>(data, o, |a| so3::elemental(axis, a[0])));
@@ -364,7 +414,7 @@ fn so3_from_axis_angle<'py>(
         })
         .map_err(|e| bad("axis", ax.batch, e))?;
         let shape = batch::broadcast_shapes(ax.batch, an.batch).map_err(shape_err)?;
-        let out = new_out::<T>(py, &shape, &[4]);
+        let out = new_out::<T>(py, &shape, &[4])?;
         let o = out_slice(&out);
         let adata = an.data();
         let n: usize = shape.iter().product();
@@ -374,50 +424,6 @@ fn so3_from_axis_angle<'py>(
 }
 
 // ------------------------------------------------------------ binary kernels
-
-fn binary<'py, T: Float, U: Float, const A: usize, const B: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Input<'_, 'py, T>,
-    y: &Input<'_, 'py, U>,
-    tail: &[usize],
-    f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Send + Sync,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    binary_out::<T, U, A, B, O, false>(py, x, y, tail, None, f)
-}
-
-/// [`binary`] writing into `out` when given (see [`out_array`]); `W` as in
-/// [`unary_out`] (`batch::zip_broadcast_wide`).
-fn binary_out<
-    'py,
-    T: Float,
-    U: Float,
-    const A: usize,
-    const B: usize,
-    const O: usize,
-    const W: bool,
->(
-    py: Python<'py>,
-    x: &Input<'_, 'py, T>,
-    y: &Input<'_, 'py, U>,
-    tail: &[usize],
-    out: Option<&Bound<'py, PyAny>>,
-    f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Send + Sync,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    let shape = if x.batch == y.batch {
-        x.batch.to_vec()
-    } else {
-        batch::broadcast_shapes(x.batch, y.batch).map_err(shape_err)?
-    };
-    let out = out_array::<T>(py, out, &shape, tail, &[x.arr.as_any(), y.arr.as_any()])?;
-    let o = out_slice(&out);
-    let (a, b) = (x.data(), y.data());
-    let (sa, sb) = (x.batch, y.batch);
-    let n: usize = shape.iter().product();
-    run(py, n, || {
-        batch::zip_broadcast_with::<T, U, A, B, O, W>(a, sa, b, sb, o, &shape, f)
-    });
-    Ok(out)
-}
 
 // ----------------------------------------------------------------- Euler
 
@@ -435,7 +441,7 @@ fn so3_from_euler<'py>(
     let s = parse_seq(seq)?;
     with_float!(angles, "angles", T => {
         let inp = Input::<T>::new(angles, "angles", &[3])?;
-        let out = new_out::<T>(py, inp.batch, &[4]);
+        let out = new_out::<T>(py, inp.batch, &[4])?;
         let o = out_slice(&out);
         let data = inp.data();
         // the finiteness check runs inside the (parallel) pass, not before it
@@ -526,7 +532,19 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(element::wrap, m)?)?;
     m.add_function(wrap_pyfunction!(element::from_params_one, m)?)?;
     m.add_function(wrap_pyfunction!(so3_as_euler, m)?)?;
-    groups::register(m)?;
+    ops::register(m)?;
+    let groups = pyo3::types::PyDict::new(m.py());
+    for (name, gid, dof, params, point, matrix) in ops::groups() {
+        let d = pyo3::types::PyDict::new(m.py());
+        d.set_item("gid", gid)?;
+        d.set_item("dof", dof)?;
+        d.set_item("param_dim", params)?;
+        d.set_item("point_dim", point)?;
+        d.set_item("matrix_dim", matrix)?;
+        groups.set_item(name, d)?;
+    }
+    m.add("GROUPS", groups)?;
+    m.add("OPERATIONS", ops::OPERATIONS.to_vec())?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(get_num_threads, m)?)?;

@@ -4,6 +4,7 @@
 //! its *batch shape* (the array shape without the trailing `W`) drives
 //! broadcasting. The kernels make one pass and write every output element once.
 
+use crate::lie::Array;
 use crate::real::Real;
 use core::fmt;
 use core::sync::atomic::{AtomicUsize, Ordering};
@@ -95,8 +96,8 @@ fn broadcast_strides(shape: &[usize], out: &[usize]) -> Vec<usize> {
 }
 
 #[inline(always)]
-fn chunk<T: Copy, const W: usize>(s: &[T], i: usize) -> &[T; W] {
-    s[i * W..(i + 1) * W].try_into().unwrap()
+fn chunk<T: Real, A: Array<T>>(s: &[T], i: usize) -> &A {
+    A::from_slice(&s[i * A::LEN..(i + 1) * A::LEN])
 }
 
 // ------------------------------------------------------------- threading
@@ -196,19 +197,20 @@ unsafe fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
-/// Runs `job(start, out_chunk)` over `out` split into element ranges: in
-/// parallel tasks for large batches (see [`task_len`]), else in one call;
-/// with `W`, each range through [`simd`].
+/// Runs `job(start, out_chunk)` over `out` (elements of `width` scalars)
+/// split into element ranges: in parallel tasks for large batches (see
+/// [`task_len`]), else in one call; with `W`, each range through [`simd`].
 #[inline(always)]
-fn for_ranges<T: Real, const O: usize, const W: bool>(
+fn for_ranges<T: Real, const W: bool>(
     out: &mut [T],
+    width: usize,
     job: impl Fn(usize, &mut [T]) + Sync,
 ) {
-    let n = out.len() / O;
+    let n = out.len() / width;
     #[cfg(feature = "parallel")]
     if let Some(per) = task_len(n) {
         use rayon::prelude::*;
-        out.par_chunks_mut(O * per)
+        out.par_chunks_mut(width * per)
             .enumerate()
             .for_each(|(k, o)| run_range::<T, W>(&job, k * per, o));
         return;
@@ -249,7 +251,7 @@ pub fn zip_broadcast<T, U, const A: usize, const B: usize, const O: usize>(
     f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Sync,
 ) where
     T: Real,
-    U: Copy + Sync,
+    U: Real,
 {
     zip_broadcast_with::<T, U, A, B, O, false>(a, a_shape, b, b_shape, out, out_shape, f)
 }
@@ -267,7 +269,7 @@ pub fn zip_broadcast_wide<T, U, const A: usize, const B: usize, const O: usize>(
     f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Sync,
 ) where
     T: Real,
-    U: Copy + Sync,
+    U: Real,
 {
     zip_broadcast_with::<T, U, A, B, O, true>(a, a_shape, b, b_shape, out, out_shape, f)
 }
@@ -286,12 +288,36 @@ pub fn zip_broadcast_with<T, U, const A: usize, const B: usize, const O: usize, 
     f: impl Fn(&[T; A], &[U; B]) -> [T; O] + Sync,
 ) where
     T: Real,
-    U: Copy + Sync,
+    U: Real,
 {
+    zip_arrays::<T, U, [T; A], [U; B], [T; O], W>(a, a_shape, b, b_shape, out, out_shape, f)
+}
+
+/// [`zip_broadcast_with`] over any [`Array`] types (a group's `Params`,
+/// `Tangent`, …), so generic code over a [`LieGroup`](crate::LieGroup) can
+/// call it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn zip_arrays<T, U, A, B, O, const W: bool>(
+    a: &[T],
+    a_shape: &[usize],
+    b: &[U],
+    b_shape: &[usize],
+    out: &mut [T],
+    out_shape: &[usize],
+    f: impl Fn(&A, &B) -> O + Sync,
+) where
+    T: Real,
+    U: Real,
+    A: Array<T>,
+    B: Array<U>,
+    O: Array<T>,
+{
+    let (la, lb, lo) = (A::LEN, B::LEN, O::LEN);
     let n: usize = out_shape.iter().product();
-    let na = a.len() / A;
-    let nb = b.len() / B;
-    assert_eq!(out.len(), n * O);
+    let na = a.len() / la;
+    let nb = b.len() / lb;
+    assert_eq!(out.len(), n * lo);
     assert_eq!(na, a_shape.iter().product::<usize>());
     assert_eq!(nb, b_shape.iter().product::<usize>());
     if n == 0 {
@@ -300,80 +326,114 @@ pub fn zip_broadcast_with<T, U, const A: usize, const B: usize, const O: usize, 
     // The fast paths walk the slices with iterators (no index arithmetic or
     // bounds checks in the loop).
     if na == n && nb == n && a_shape == b_shape {
-        for_ranges::<T, O, W>(
+        for_ranges::<T, W>(
             out,
+            lo,
             #[inline(always)]
             |start, o| {
-                let m = o.len() / O;
-                let ia = a[start * A..(start + m) * A].chunks_exact(A);
-                let ib = b[start * B..(start + m) * B].chunks_exact(B);
-                for ((oc, x), y) in o.chunks_exact_mut(O).zip(ia).zip(ib) {
-                    oc.copy_from_slice(&f(x.try_into().unwrap(), y.try_into().unwrap()));
+                let m = o.len() / lo;
+                let ia = a[start * la..(start + m) * la].chunks_exact(la);
+                let ib = b[start * lb..(start + m) * lb].chunks_exact(lb);
+                for ((oc, x), y) in o.chunks_exact_mut(lo).zip(ia).zip(ib) {
+                    oc.copy_from_slice(f(A::from_slice(x), B::from_slice(y)).as_ref());
                 }
             },
         );
     } else if na == 1 && nb == n {
-        let x = chunk(a, 0);
-        for_ranges::<T, O, W>(
+        let x: &A = chunk(a, 0);
+        for_ranges::<T, W>(
             out,
+            lo,
             #[inline(always)]
             |start, o| {
-                let m = o.len() / O;
-                let ib = b[start * B..(start + m) * B].chunks_exact(B);
-                for (oc, y) in o.chunks_exact_mut(O).zip(ib) {
-                    oc.copy_from_slice(&f(x, y.try_into().unwrap()));
+                let m = o.len() / lo;
+                let ib = b[start * lb..(start + m) * lb].chunks_exact(lb);
+                for (oc, y) in o.chunks_exact_mut(lo).zip(ib) {
+                    oc.copy_from_slice(f(x, B::from_slice(y)).as_ref());
                 }
             },
         );
     } else if nb == 1 && na == n {
-        let y = chunk(b, 0);
-        for_ranges::<T, O, W>(
+        let y: &B = chunk(b, 0);
+        for_ranges::<T, W>(
             out,
+            lo,
             #[inline(always)]
             |start, o| {
-                let m = o.len() / O;
-                let ia = a[start * A..(start + m) * A].chunks_exact(A);
-                for (oc, x) in o.chunks_exact_mut(O).zip(ia) {
-                    oc.copy_from_slice(&f(x.try_into().unwrap(), y));
+                let m = o.len() / lo;
+                let ia = a[start * la..(start + m) * la].chunks_exact(la);
+                for (oc, x) in o.chunks_exact_mut(lo).zip(ia) {
+                    oc.copy_from_slice(f(A::from_slice(x), y).as_ref());
                 }
             },
         );
     } else {
         let sa = broadcast_strides(a_shape, out_shape);
         let sb = broadcast_strides(b_shape, out_shape);
-        for_ranges::<T, O, W>(
+        for_ranges::<T, W>(
             out,
+            lo,
             #[inline(always)]
             |start, o| {
-                // the multi-index of `start`, and the offsets it maps to
-                let nd = out_shape.len();
-                let mut idx = vec![0usize; nd];
-                let mut rem = start;
-                for d in (0..nd).rev() {
-                    idx[d] = rem % out_shape[d];
-                    rem /= out_shape[d];
-                }
-                let mut ia: usize = (0..nd).map(|d| idx[d] * sa[d]).sum();
-                let mut ib: usize = (0..nd).map(|d| idx[d] * sb[d]).sum();
-                for oc in o.chunks_exact_mut(O) {
-                    oc.copy_from_slice(&f(chunk(a, ia), chunk(b, ib)));
-                    // advance the multi-index in C order
-                    let mut d = nd;
-                    while d > 0 {
-                        d -= 1;
-                        idx[d] += 1;
-                        ia += sa[d];
-                        ib += sb[d];
-                        if idx[d] < out_shape[d] {
-                            break;
-                        }
-                        ia -= sa[d] * idx[d];
-                        ib -= sb[d] * idx[d];
-                        idx[d] = 0;
-                    }
+                let mut w = Walker::new(out_shape, &sa, &sb, start);
+                for oc in o.chunks_exact_mut(lo) {
+                    let (ia, ib) = w.next();
+                    oc.copy_from_slice(f(chunk(a, ia), chunk(b, ib)).as_ref());
                 }
             },
         );
+    }
+}
+
+/// The input offsets (in elements) of consecutive output elements of a
+/// general broadcast, from output element `start` on, in C order.
+struct Walker<'s> {
+    shape: &'s [usize],
+    sa: &'s [usize],
+    sb: &'s [usize],
+    idx: Vec<usize>,
+    ia: usize,
+    ib: usize,
+}
+
+impl<'s> Walker<'s> {
+    fn new(shape: &'s [usize], sa: &'s [usize], sb: &'s [usize], start: usize) -> Self {
+        let nd = shape.len();
+        let mut idx = vec![0usize; nd];
+        let mut rem = start;
+        for d in (0..nd).rev() {
+            idx[d] = rem % shape[d];
+            rem /= shape[d];
+        }
+        let ia = (0..nd).map(|d| idx[d] * sa[d]).sum();
+        let ib = (0..nd).map(|d| idx[d] * sb[d]).sum();
+        Walker {
+            shape,
+            sa,
+            sb,
+            idx,
+            ia,
+            ib,
+        }
+    }
+    /// The current offsets, then a step to the next output element.
+    #[inline(always)]
+    fn next(&mut self) -> (usize, usize) {
+        let cur = (self.ia, self.ib);
+        let mut d = self.shape.len();
+        while d > 0 {
+            d -= 1;
+            self.idx[d] += 1;
+            self.ia += self.sa[d];
+            self.ib += self.sb[d];
+            if self.idx[d] < self.shape[d] {
+                break;
+            }
+            self.ia -= self.sa[d] * self.idx[d];
+            self.ib -= self.sb[d] * self.idx[d];
+            self.idx[d] = 0;
+        }
+        cur
     }
 }
 
@@ -403,14 +463,26 @@ pub fn map_with<T: Real, const A: usize, const O: usize, const W: bool>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> [T; O] + Sync,
 ) {
-    assert_eq!(inp.len() / A, out.len() / O);
-    for_ranges::<T, O, W>(
+    map_arrays::<T, [T; A], [T; O], W>(inp, out, f)
+}
+
+/// [`map_with`] over any [`Array`] types (see [`zip_arrays`]).
+#[inline(always)]
+pub fn map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&A) -> O + Sync,
+) {
+    let (la, lo) = (A::LEN, O::LEN);
+    assert_eq!(inp.len() / la, out.len() / lo);
+    for_ranges::<T, W>(
         out,
+        lo,
         #[inline(always)]
         |start, o| {
-            let i = &inp[start * A..start * A + o.len() / O * A];
-            for (x, oc) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)) {
-                oc.copy_from_slice(&f(x.try_into().unwrap()));
+            let i = &inp[start * la..start * la + o.len() / lo * la];
+            for (x, oc) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)) {
+                oc.copy_from_slice(f(A::from_slice(x)).as_ref());
             }
         },
     );
@@ -474,16 +546,28 @@ pub fn try_map_with<T: Real, const A: usize, const O: usize, const W: bool>(
     out: &mut [T],
     f: impl Fn(&[T; A]) -> Result<[T; O], &'static str> + Sync,
 ) -> Result<(), BadElement> {
-    assert_eq!(inp.len() / A, out.len() / O);
+    try_map_arrays::<T, [T; A], [T; O], W>(inp, out, f)
+}
+
+/// [`try_map_with`] over any [`Array`] types (see [`zip_arrays`]).
+#[inline(always)]
+pub fn try_map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
+    inp: &[T],
+    out: &mut [T],
+    f: impl Fn(&A) -> Result<O, &'static str> + Sync,
+) -> Result<(), BadElement> {
+    let (la, lo) = (A::LEN, O::LEN);
+    assert_eq!(inp.len() / la, out.len() / lo);
     let first = std::sync::Mutex::new(None::<BadElement>);
-    for_ranges::<T, O, W>(
+    for_ranges::<T, W>(
         out,
+        lo,
         #[inline(always)]
         |start, o| {
-            let i = &inp[start * A..start * A + o.len() / O * A];
-            for (k, (x, oc)) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)).enumerate() {
-                match f(x.try_into().unwrap()) {
-                    Ok(v) => oc.copy_from_slice(&v),
+            let i = &inp[start * la..start * la + o.len() / lo * la];
+            for (k, (x, oc)) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)).enumerate() {
+                match f(A::from_slice(x)) {
+                    Ok(v) => oc.copy_from_slice(v.as_ref()),
                     Err(reason) => {
                         let index = start + k;
                         let mut g = first.lock().unwrap();
@@ -500,6 +584,146 @@ pub fn try_map_with<T: Real, const A: usize, const O: usize, const W: bool>(
         None => Ok(()),
         Some(e) => Err(e),
     }
+}
+
+// ------------------------------------------------ several outputs per element
+
+/// A per-element result written to several output buffers, one array each:
+/// an operation's value and its Jacobians (`(A, B)` or `(A, B, C)`).
+pub trait Multi<T: Real>: Sized {
+    /// The widths (scalars per element) of the outputs.
+    fn widths() -> Vec<usize>;
+    /// Writes this result as element `i` of `outs`.
+    fn write(&self, outs: &mut [&mut [T]], i: usize);
+}
+
+impl<T: Real, A: Array<T>, B: Array<T>> Multi<T> for (A, B) {
+    fn widths() -> Vec<usize> {
+        vec![A::LEN, B::LEN]
+    }
+    #[inline(always)]
+    fn write(&self, outs: &mut [&mut [T]], i: usize) {
+        outs[0][i * A::LEN..(i + 1) * A::LEN].copy_from_slice(self.0.as_ref());
+        outs[1][i * B::LEN..(i + 1) * B::LEN].copy_from_slice(self.1.as_ref());
+    }
+}
+
+impl<T: Real, A: Array<T>, B: Array<T>, C: Array<T>> Multi<T> for (A, B, C) {
+    fn widths() -> Vec<usize> {
+        vec![A::LEN, B::LEN, C::LEN]
+    }
+    #[inline(always)]
+    fn write(&self, outs: &mut [&mut [T]], i: usize) {
+        outs[0][i * A::LEN..(i + 1) * A::LEN].copy_from_slice(self.0.as_ref());
+        outs[1][i * B::LEN..(i + 1) * B::LEN].copy_from_slice(self.1.as_ref());
+        outs[2][i * C::LEN..(i + 1) * C::LEN].copy_from_slice(self.2.as_ref());
+    }
+}
+
+/// Runs `job(start, m, outs)` over `n` elements whose outputs are the buffers
+/// `outs` (element widths `widths`), split at the same element boundaries
+/// into parallel tasks for large batches; with `W` through [`simd`].
+fn for_ranges_multi<T: Real, const W: bool>(
+    mut outs: Vec<&mut [T]>,
+    widths: &[usize],
+    n: usize,
+    job: impl Fn(usize, usize, &mut [&mut [T]]) + Sync,
+) {
+    let run = |start: usize, m: usize, o: &mut [&mut [T]]| {
+        if W {
+            simd(
+                #[inline(always)]
+                || job(start, m, o),
+            )
+        } else {
+            job(start, m, o)
+        }
+    };
+    #[cfg(feature = "parallel")]
+    if let Some(per) = task_len(n) {
+        use rayon::prelude::*;
+        let tasks = n.div_ceil(per);
+        let mut split: Vec<Vec<&mut [T]>> = (0..tasks).map(|_| Vec::new()).collect();
+        for (buf, &w) in outs.into_iter().zip(widths) {
+            for (t, c) in buf.chunks_mut(w * per).enumerate() {
+                split[t].push(c);
+            }
+        }
+        split.into_par_iter().enumerate().for_each(|(t, mut o)| {
+            let start = t * per;
+            run(start, per.min(n - start), &mut o)
+        });
+        return;
+    }
+    let _ = widths;
+    run(0, n, &mut outs);
+}
+
+/// `f(inp[i])` for a kernel with several outputs (see [`Multi`]): `outs[k]`
+/// holds `n · widths[k]` scalars. One pass; large batches run in parallel.
+pub fn map_multi<T: Real, A: Array<T>, P: Multi<T>, const W: bool>(
+    inp: &[T],
+    outs: Vec<&mut [T]>,
+    f: impl Fn(&A) -> P + Sync,
+) {
+    let n = inp.len() / A::LEN;
+    let widths = P::widths();
+    for (o, w) in outs.iter().zip(&widths) {
+        assert_eq!(o.len(), n * w);
+    }
+    for_ranges_multi::<T, W>(outs, &widths, n, |start, m, o| {
+        let i = &inp[start * A::LEN..(start + m) * A::LEN];
+        for (k, x) in i.chunks_exact(A::LEN).enumerate() {
+            f(A::from_slice(x)).write(o, k);
+        }
+    });
+}
+
+/// `f(a[i], b[i])` over the broadcast of two batches, for a kernel with
+/// several outputs (see [`Multi`], [`zip_arrays`]).
+#[allow(clippy::too_many_arguments)]
+pub fn zip_multi<T, U, A, B, P, const W: bool>(
+    a: &[T],
+    a_shape: &[usize],
+    b: &[U],
+    b_shape: &[usize],
+    outs: Vec<&mut [T]>,
+    out_shape: &[usize],
+    f: impl Fn(&A, &B) -> P + Sync,
+) where
+    T: Real,
+    U: Real,
+    A: Array<T>,
+    B: Array<U>,
+    P: Multi<T>,
+{
+    let n: usize = out_shape.iter().product();
+    let (na, nb) = (a.len() / A::LEN, b.len() / B::LEN);
+    assert_eq!(na, a_shape.iter().product::<usize>());
+    assert_eq!(nb, b_shape.iter().product::<usize>());
+    let widths = P::widths();
+    for (o, w) in outs.iter().zip(&widths) {
+        assert_eq!(o.len(), n * w);
+    }
+    if n == 0 {
+        return;
+    }
+    let same = na == n && nb == n && a_shape == b_shape;
+    let sa = broadcast_strides(a_shape, out_shape);
+    let sb = broadcast_strides(b_shape, out_shape);
+    for_ranges_multi::<T, W>(outs, &widths, n, |start, m, o| {
+        if same {
+            for k in 0..m {
+                f(chunk(a, start + k), chunk(b, start + k)).write(o, k);
+            }
+        } else {
+            let mut w = Walker::new(out_shape, &sa, &sb, start);
+            for k in 0..m {
+                let (ia, ib) = w.next();
+                f(chunk(a, ia), chunk(b, ib)).write(o, k);
+            }
+        }
+    });
 }
 
 /// Index of the first element (of width `W`) holding a NaN or infinity.

@@ -128,11 +128,15 @@ pub fn mat_vec<T: Real>(m: &Mat3<T>, p: &[T; 3]) -> [T; 3] {
 /// norm `1e200` or `1e-200` normalize to full precision.
 #[inline]
 pub fn normalize<T: Real>(q: &[T; 4]) -> Option<Quat<T>> {
-    let n = norm(q);
-    if n.is_nan() || n <= T::ZERO || !n.is_finite() {
+    if !q.iter().all(|x| x.is_finite()) {
         return None;
     }
-    if n > T::SQRT_MAX || n < T::SQRT_MIN_POSITIVE {
+    let n = norm(q);
+    if n.is_nan() || n <= T::ZERO {
+        return None;
+    }
+    // an infinite norm of finite entries (beyond the float maximum) is rescaled too
+    if !n.is_finite() || n > T::SQRT_MAX || n < T::SQRT_MIN_POSITIVE {
         // Rescale by the largest magnitude first: the scaled quaternion has a
         // norm in [1, 2], so neither a reciprocal nor a subnormal norm loses bits.
         let m = q.iter().fold(T::ZERO, |m, x| m.max(x.abs()));

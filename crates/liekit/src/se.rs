@@ -229,22 +229,30 @@ impl<R: SeRotation> LieGroup for Se<R> {
     /// first (one rounding, relative to the difference) and rotated once,
     /// instead of `inverse` then `compose` (two rotations whose errors, of the
     /// size of `t_X` and `t_Y`, add up where the translations nearly cancel).
+    ///
+    /// Where `t_Y − t_X` overflows (translations near the float maximum of
+    /// opposite signs), the unfused `X⁻¹ ∘ Y`, whose terms stay finite.
     fn between(&self, other: &Self) -> Self {
         let ri = self.r.inverse();
+        let d = add(&other.t, &self.t, -R::Scalar::ONE);
+        if !d.as_ref().iter().all(|x| x.is_finite()) {
+            return self.inverse().compose(other);
+        }
         Se {
             r: ri.compose(&other.r),
-            t: ri.act(&add(&other.t, &self.t, -R::Scalar::ONE)),
+            t: ri.act(&d),
         }
     }
     /// `Log(X Y⁻¹)` with `X Y⁻¹ = (R, t_X − R t_Y)`, `R = R_X R_Yᵀ`: one rotation.
+    /// Where `t_X − R t_Y` overflows, `Log(X ∘ Y⁻¹)` unfused.
     fn minus_left(&self, other: &Self) -> R::SeTangent {
         let r = self.r.compose(&other.r.inverse());
         let rt = r.act(&other.t);
-        Se {
-            r,
-            t: add(&self.t, &rt, -R::Scalar::ONE),
+        let t = add(&self.t, &rt, -R::Scalar::ONE);
+        if !t.as_ref().iter().all(|x| x.is_finite()) {
+            return self.compose(&other.inverse()).log();
         }
-        .log()
+        Se { r, t }.log()
     }
     fn params(&self) -> R::SeParams {
         let mut p = R::SeParams::zeroed();
@@ -272,7 +280,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
         })
     }
     fn to_matrix(&self) -> R::SeMatrix {
-        self.to_matrix_with(&self.r.to_matrix(), R::Scalar::ONE)
+        Self::homogeneous(&self.r.to_matrix(), &self.t, R::Scalar::ONE)
     }
     fn from_matrix(m: &R::SeMatrix) -> Result<Self, &'static str> {
         if !m.as_ref().iter().all(|x| x.is_finite()) {
@@ -294,11 +302,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     /// `[[φ^, ρ], [0, 0]]`.
     fn hat(tau: &R::SeTangent) -> R::SeMatrix {
         let (rho, phi) = Self::split(tau);
-        Se {
-            r: R::identity(),
-            t: rho,
-        }
-        .to_matrix_with(&R::hat(&phi), R::Scalar::ZERO)
+        Self::homogeneous(&R::hat(&phi), &rho, R::Scalar::ZERO)
     }
     fn vee(m: &R::SeMatrix) -> R::SeTangent {
         let (rb, t) = Self::blocks(m);
@@ -350,13 +354,13 @@ impl<R: SeRotation> LieGroup for Se<R> {
 impl<R: SeRotation> Se<R> {
     /// `[[a, t], [0, …, corner]]` for an `n × n` block `a`.
     #[inline(always)]
-    fn to_matrix_with(&self, a: &R::Matrix, corner: R::Scalar) -> R::SeMatrix {
+    fn homogeneous(a: &R::Matrix, t: &R::Point, corner: R::Scalar) -> R::SeMatrix {
         let n = R::POINT_DIM;
         let mut m = R::SeMatrix::zeroed();
         let o = m.as_mut();
         for i in 0..n {
             o[i * (n + 1)..i * (n + 1) + n].copy_from_slice(&a.as_ref()[i * n..(i + 1) * n]);
-            o[i * (n + 1) + n] = self.t.as_ref()[i];
+            o[i * (n + 1) + n] = t.as_ref()[i];
         }
         o[(n + 1) * (n + 1) - 1] = corner;
         m

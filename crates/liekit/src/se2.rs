@@ -71,8 +71,11 @@ impl<T: Real> SeRotation for So2<T> {
         let th = phi[0];
         let al = series::half_cot_half(th);
         let be = th * T::HALF;
-        let x = -(al * b[0] - be * b[1]);
-        let y = -(be * b[0] + al * b[1]);
+        // a zero entry of b contributes exactly zero, also where α overflows
+        // (θ near the float maximum): no ∞ · 0 = NaN
+        let m = |c: T, v: T| if v == T::ZERO { T::ZERO } else { c * v };
+        let x = -(m(al, b[0]) - m(be, b[1]));
+        let y = -(m(be, b[0]) + m(al, b[1]));
         ([al, -be, be, al], [x, y], [T::ONE])
     }
     /// `M(p) = [1]× p = [−p₁, p₀]ᵀ`.

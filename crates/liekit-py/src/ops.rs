@@ -1,0 +1,927 @@
+//! The operation table: every group operation bound once, for every group.
+//!
+//! Each binding is `_core.<op>(gid, ...)`: `gid` picks the group (the ids and
+//! sizes are [`GROUPS`], read by the Python classes), the dtype of the first
+//! array picks the scalar type, and one generic kernel (`*_k` below, written
+//! once over [`LieGroup`]) runs the core operation over the batch. Sizes come
+//! from the trait's constants; nothing is typed per group.
+//!
+//! Adding an operation to every group: write it in the core (`LieGroup` or
+//! its provided methods), write its generic kernel here (usually one line
+//! calling [`un`], [`bin`], [`un_multi`] or [`bin_multi`]), add one line to
+//! the [`ops!`] table at the bottom, and its Python method with its docstring.
+//! `tests/test_core_table.py` checks `_core.pyi` against [`OPERATIONS`].
+
+use crate::{bad, freeze, new_out, out_array, out_slice, run, Float, Input};
+use liekit::batch::{self, Multi};
+use liekit::lie::Array;
+use liekit::{LieGroup, Se2, Se3, So2, So3};
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// A group of the table, over both scalar types.
+pub(crate) trait Group: 'static {
+    /// The group over the scalar `T`.
+    type Of<T: Float>: LieGroup<Scalar = T>;
+    /// The Python class name.
+    const NAME: &'static str;
+    /// What the parameters are called in errors (plural).
+    const PNAME: &'static str;
+    /// What the tangent vectors are called in errors (plural).
+    const TNAME: &'static str;
+}
+
+macro_rules! group {
+    ($s:ident, $G:ident, $name:literal, $p:literal, $t:literal) => {
+        pub(crate) struct $s;
+        impl Group for $s {
+            type Of<T: Float> = $G<T>;
+            const NAME: &'static str = $name;
+            const PNAME: &'static str = $p;
+            const TNAME: &'static str = $t;
+        }
+    };
+}
+group!(So2G, So2, "SO2", "parameters", "tangent vectors");
+group!(Se2G, Se2, "SE2", "parameters", "tangent vectors");
+group!(So3G, So3, "SO3", "quaternions", "rotation vectors");
+group!(Se3G, Se3, "SE3", "parameters", "tangent vectors");
+
+/// Runs `$body` with `$G` the [`Group`] of id `$gid` (the one place the
+/// groups are listed: their ids are these indices), `$none` for another id.
+macro_rules! with_group {
+    ($gid:expr, $G:ident => $body:expr, else $none:expr) => {
+        match $gid {
+            0 => {
+                type $G = $crate::ops::So2G;
+                $body
+            }
+            1 => {
+                type $G = $crate::ops::Se2G;
+                $body
+            }
+            2 => {
+                type $G = $crate::ops::So3G;
+                $body
+            }
+            3 => {
+                type $G = $crate::ops::Se3G;
+                $body
+            }
+            _ => $none,
+        }
+    };
+}
+pub(crate) use with_group;
+
+/// The number of groups (ids `0..N_GROUPS`).
+pub(crate) const N_GROUPS: u8 = 4;
+
+fn unknown(gid: u8) -> PyErr {
+    PyValueError::new_err(format!("unknown group id {gid}"))
+}
+
+/// `(name, gid, dof, params, point_dim, matrix_dim)` of every group.
+pub(crate) fn groups() -> Vec<(&'static str, u8, usize, usize, usize, usize)> {
+    fn row<G: Group>(gid: u8) -> (&'static str, u8, usize, usize, usize, usize) {
+        type F<G> = <G as Group>::Of<f64>;
+        (
+            G::NAME,
+            gid,
+            F::<G>::DOF,
+            F::<G>::PARAMS,
+            F::<G>::POINT_DIM,
+            F::<G>::MATRIX_DIM,
+        )
+    }
+    (0..N_GROUPS)
+        .map(|g| with_group!(g, G => row::<G>(g), else unreachable!()))
+        .collect()
+}
+
+// ------------------------------------------------------------- kernel shapes
+
+type Out<'py> = PyResult<Bound<'py, PyAny>>;
+
+/// `f` over a batch of `A`s (trailing shape `tail`) to `O`s (trailing shape
+/// `out_tail`), into `out` when given; `W`: the AVX2 + FMA loop.
+#[allow(clippy::too_many_arguments)]
+fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    name: &str,
+    tail: &[usize],
+    out_tail: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    finite: Option<&str>,
+    f: impl Fn(&A) -> O + Sync + Send,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let inp = Input::<T>::new(x, name, tail)?;
+    if let Some(what) = finite {
+        crate::check_finite(what, &inp, A::LEN)?;
+    }
+    let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
+    let o = out_slice(&out);
+    let data = inp.data();
+    run(py, inp.len(), || {
+        batch::map_arrays::<T, A, O, W>(data, o, f)
+    });
+    Ok(out)
+}
+
+/// `f` over two broadcast batches (trailing shapes `ta`, `tb`).
+#[allow(clippy::too_many_arguments)]
+fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
+    py: Python<'py>,
+    (x, xname, ta): (&Bound<'py, PyAny>, &str, &[usize]),
+    (y, yname, tb): (&Bound<'py, PyAny>, &str, &[usize]),
+    out_tail: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    finite_b: Option<&str>,
+    f: impl Fn(&A, &B) -> O + Send + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let x = Input::<T>::new(x, xname, ta)?;
+    let y = Input::<T>::new(y, yname, tb)?;
+    if let Some(what) = finite_b {
+        crate::check_finite(what, &y, B::LEN)?;
+    }
+    let shape = crate::broadcast(x.batch, y.batch)?;
+    let out = out_array::<T>(py, out, &shape, out_tail, &[x.arr.as_any(), y.arr.as_any()])?;
+    let o = out_slice(&out);
+    let (a, b) = (x.data(), y.data());
+    let (sa, sb) = (x.batch, y.batch);
+    let n: usize = shape.iter().product();
+    run(py, n, || {
+        batch::zip_arrays::<T, T, A, B, O, W>(a, sa, b, sb, o, &shape, f)
+    });
+    Ok(out)
+}
+
+/// Fresh outputs of `batch + tails[k]` each, and their slices.
+fn outs<'py, T: Float>(
+    py: Python<'py>,
+    batch: &[usize],
+    tails: &[&[usize]],
+) -> PyResult<Vec<Bound<'py, PyArrayDyn<T>>>> {
+    tails.iter().map(|t| new_out::<T>(py, batch, t)).collect()
+}
+
+/// The outputs as a tuple, the first frozen when `freeze_first` (parameters).
+fn tuple<'py, T: Float>(
+    py: Python<'py>,
+    arrs: Vec<Bound<'py, PyArrayDyn<T>>>,
+    freeze_first: bool,
+) -> Out<'py> {
+    let items: Vec<Bound<'py, PyAny>> = arrs
+        .into_iter()
+        .enumerate()
+        .map(|(i, a)| {
+            if i == 0 && freeze_first {
+                freeze(a)
+            } else {
+                a.into_any()
+            }
+        })
+        .collect();
+    Ok(PyTuple::new(py, items)?.into_any())
+}
+
+/// [`un`] for an operation with its Jacobians: the outputs `tails` (the
+/// value first) as a tuple.
+fn un_multi<'py, T: Float, A: Array<T>, P: Multi<T>>(
+    py: Python<'py>,
+    (x, name, tail): (&Bound<'py, PyAny>, &str, &[usize]),
+    tails: &[&[usize]],
+    freeze_first: bool,
+    finite: Option<&str>,
+    f: impl Fn(&A) -> P + Sync + Send,
+) -> Out<'py> {
+    let inp = Input::<T>::new(x, name, tail)?;
+    if let Some(what) = finite {
+        crate::check_finite(what, &inp, A::LEN)?;
+    }
+    let arrs = outs::<T>(py, inp.batch, tails)?;
+    let slices: Vec<&mut [T]> = arrs.iter().map(|a| out_slice(a)).collect();
+    let data = inp.data();
+    run(py, inp.len(), || {
+        batch::map_multi::<T, A, P, true>(data, slices, f)
+    });
+    tuple(py, arrs, freeze_first)
+}
+
+/// [`bin`] for an operation with its Jacobians (see [`un_multi`]).
+fn bin_multi<'py, T: Float, A: Array<T>, B: Array<T>, P: Multi<T>>(
+    py: Python<'py>,
+    (x, xname, ta): (&Bound<'py, PyAny>, &str, &[usize]),
+    (y, yname, tb): (&Bound<'py, PyAny>, &str, &[usize]),
+    tails: &[&[usize]],
+    freeze_first: bool,
+    finite_b: Option<&str>,
+    f: impl Fn(&A, &B) -> P + Send + Sync,
+) -> Out<'py> {
+    let x = Input::<T>::new(x, xname, ta)?;
+    let y = Input::<T>::new(y, yname, tb)?;
+    if let Some(what) = finite_b {
+        crate::check_finite(what, &y, B::LEN)?;
+    }
+    let shape = crate::broadcast(x.batch, y.batch)?;
+    let arrs = outs::<T>(py, &shape, tails)?;
+    let slices: Vec<&mut [T]> = arrs.iter().map(|a| out_slice(a)).collect();
+    let (a, b) = (x.data(), y.data());
+    let (sa, sb) = (x.batch, y.batch);
+    let n: usize = shape.iter().product();
+    run(py, n, || {
+        batch::zip_multi::<T, T, A, B, P, true>(a, sa, b, sb, slices, &shape, f)
+    });
+    tuple(py, arrs, freeze_first)
+}
+
+// -------------------------------------------------- the generic kernels
+
+/// The sizes of `G`, for tails: `[P]`, `[D]`, `[D, D]`, `[M, M]`, `[N]`.
+struct Dims {
+    p: [usize; 1],
+    d: [usize; 1],
+    dd: [usize; 2],
+    mm: [usize; 2],
+    n: [usize; 1],
+    nd: [usize; 2],
+    nn: [usize; 2],
+}
+
+fn dims<G: LieGroup>() -> Dims {
+    let (d, m, n) = (G::DOF, G::MATRIX_DIM, G::POINT_DIM);
+    Dims {
+        p: [G::PARAMS],
+        d: [d],
+        dd: [d, d],
+        mm: [m, m],
+        n: [n],
+        nd: [n, d],
+        nn: [n, n],
+    }
+}
+
+fn el<G: LieGroup>(p: &G::Params) -> G {
+    G::from_params_unchecked(p)
+}
+
+/// The plural names of `G`'s parameters and tangents.
+fn names(gid: u8) -> (&'static str, &'static str) {
+    with_group!(gid, Gr => (Gr::PNAME, Gr::TNAME), else ("parameters", "tangent vectors"))
+}
+
+fn exp_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let (_, tn) = names(gid);
+    let z = dims::<G>();
+    un::<G::Scalar, G::Tangent, G::Params, false>(
+        py,
+        v,
+        tn,
+        &z.d,
+        &z.p,
+        None,
+        Some(singular(tn)),
+        |t| G::exp(t).params(),
+    )
+    .map(freeze)
+}
+
+/// "rotation vectors" → "rotation vector" (errors name one element).
+fn singular(plural: &str) -> &str {
+    match plural {
+        "quaternions" => "quaternion",
+        "rotation vectors" => "rotation vector",
+        "tangent vectors" => "tangent vector",
+        "parameters" => "parameter",
+        "matrices" => "matrix",
+        "points" => "point",
+        other => other,
+    }
+}
+
+fn log_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Params, G::Tangent, false>(py, x, names(gid).0, &z.p, &z.d, out, None, |p| {
+        el::<G>(p).log()
+    })
+    .map(|a| a.into_any())
+}
+
+fn inverse_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Params, G::Params, true>(py, x, names(gid).0, &z.p, &z.p, None, None, |p| {
+        el::<G>(p).inverse().params()
+    })
+    .map(freeze)
+}
+
+fn as_matrix_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Params, G::Matrix, false>(py, x, names(gid).0, &z.p, &z.mm, out, None, |p| {
+        el::<G>(p).to_matrix()
+    })
+    .map(|a| a.into_any())
+}
+
+fn adjoint_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Params, G::Jacobian, true>(
+        py,
+        x,
+        names(gid).0,
+        &z.p,
+        &z.dd,
+        None,
+        None,
+        |p| el::<G>(p).adjoint(),
+    )
+    .map(|a| a.into_any())
+}
+
+/// A map of tangent vectors to `dof × dof` matrices (ad and the Jacobians).
+fn tangent_matrix<'py, G: LieGroup>(
+    py: Python<'py>,
+    v: &Bound<'py, PyAny>,
+    f: impl Fn(&G::Tangent) -> G::Jacobian + Sync + Send,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Tangent, G::Jacobian, true>(
+        py,
+        v,
+        "tangent vectors",
+        &z.d,
+        &z.dd,
+        None,
+        Some("tangent vector"),
+        f,
+    )
+    .map(|a| a.into_any())
+}
+
+fn ad_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    tangent_matrix::<G>(py, v, G::ad)
+}
+fn right_jacobian_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    tangent_matrix::<G>(py, v, G::right_jacobian)
+}
+fn right_jacobian_inv_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    _gid: u8,
+    v: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    tangent_matrix::<G>(py, v, G::right_jacobian_inv)
+}
+fn left_jacobian_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    tangent_matrix::<G>(py, v, G::left_jacobian)
+}
+fn left_jacobian_inv_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    _gid: u8,
+    v: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    tangent_matrix::<G>(py, v, G::left_jacobian_inv)
+}
+
+fn hat_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Tangent, G::Matrix, false>(
+        py,
+        v,
+        "vectors",
+        &z.d,
+        &z.mm,
+        None,
+        Some("vector"),
+        G::hat,
+    )
+    .map(|a| a.into_any())
+}
+
+fn vee_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, m: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un::<G::Scalar, G::Matrix, G::Tangent, false>(
+        py,
+        m,
+        "matrices",
+        &z.mm,
+        &z.d,
+        None,
+        Some("matrix"),
+        G::vee,
+    )
+    .map(|a| a.into_any())
+}
+
+fn from_params_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let pn = names(gid).0;
+    let z = dims::<G>();
+    construct::<G, G::Params>(py, x, pn, singular(pn), &z.p, |p| G::from_params(p))
+}
+
+fn from_matrix_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    _gid: u8,
+    m: &Bound<'py, PyAny>,
+    assume_valid: bool,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    if assume_valid {
+        construct::<G, G::Matrix>(py, m, "matrices", "matrix", &z.mm, |m| {
+            Ok(G::from_matrix_unchecked(m))
+        })
+    } else {
+        construct::<G, G::Matrix>(py, m, "matrices", "matrix", &z.mm, G::from_matrix)
+    }
+}
+
+/// Validating constructors: the first bad element raises, naming its index.
+fn construct<'py, G: LieGroup, A: Array<G::Scalar>>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    plural: &str,
+    name: &str,
+    tail: &[usize],
+    f: impl Fn(&A) -> Result<G, &'static str> + Send + Sync,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let inp = Input::<G::Scalar>::new(x, plural, tail)?;
+    let out = new_out::<G::Scalar>(py, inp.batch, &[G::PARAMS])?;
+    let o = out_slice(&out);
+    let data = inp.data();
+    run(py, inp.len(), || {
+        batch::try_map_arrays::<G::Scalar, A, G::Params, true>(data, o, |m| {
+            f(m).map(|g| g.params())
+        })
+    })
+    .map_err(|e| bad(name, inp.batch, e))?;
+    Ok(freeze(out))
+}
+
+/// Two batches of parameters to `O`s of trailing shape `out_tail`.
+fn pair<'py, G: LieGroup, O: Array<G::Scalar>>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    out_tail: &[usize],
+    f: impl Fn(&G, &G) -> O + Send + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<G::Scalar>>>
+where
+    G::Scalar: Float,
+{
+    let pn = names(gid).0;
+    let p = [G::PARAMS];
+    bin::<G::Scalar, G::Params, G::Params, O, true>(
+        py,
+        (a, pn, &p),
+        (b, pn, &p),
+        out_tail,
+        None,
+        None,
+        |x, y| f(&el::<G>(x), &el::<G>(y)),
+    )
+}
+
+fn compose_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair::<G, G::Params>(py, gid, a, b, &[G::PARAMS], |x, y| x.compose(y).params()).map(freeze)
+}
+
+fn between_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair::<G, G::Params>(py, gid, a, b, &[G::PARAMS], |x, y| x.between(y).params()).map(freeze)
+}
+
+fn minus_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    left: bool,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair::<G, G::Tangent>(py, gid, a, b, &[G::DOF], |x, y| {
+        if left {
+            x.minus_left(y)
+        } else {
+            x.minus_right(y)
+        }
+    })
+    .map(|a| a.into_any())
+}
+
+fn plus_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    v: &Bound<'py, PyAny>,
+    left: bool,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let (pn, tn) = names(gid);
+    let z = dims::<G>();
+    bin::<G::Scalar, G::Params, G::Tangent, G::Params, false>(
+        py,
+        (x, pn, &z.p),
+        (v, tn, &z.d),
+        &z.p,
+        None,
+        Some(singular(tn)),
+        |p, t| {
+            let g = el::<G>(p);
+            if left {
+                g.plus_left(t)
+            } else {
+                g.plus_right(t)
+            }
+            .params()
+        },
+    )
+    .map(freeze)
+}
+
+fn act_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    bin::<G::Scalar, G::Params, G::Point, G::Point, false>(
+        py,
+        (x, names(gid).0, &z.p),
+        (p, "points", &z.n),
+        &z.n,
+        out,
+        None,
+        |q, v| el::<G>(q).act(v),
+    )
+    .map(|a| a.into_any())
+}
+
+// ------------------------------------------- with Jacobians (core `*_jac`)
+
+fn exp_jac_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, v: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let tn = names(gid).1;
+    let z = dims::<G>();
+    un_multi::<G::Scalar, G::Tangent, (G::Params, G::Jacobian)>(
+        py,
+        (v, tn, &z.d),
+        &[&z.p, &z.dd],
+        true,
+        Some(singular(tn)),
+        |t| {
+            let (x, j) = G::exp_jac(t);
+            (x.params(), j)
+        },
+    )
+}
+
+fn log_jac_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un_multi::<G::Scalar, G::Params, (G::Tangent, G::Jacobian)>(
+        py,
+        (x, names(gid).0, &z.p),
+        &[&z.d, &z.dd],
+        false,
+        None,
+        |p| el::<G>(p).log_jac(),
+    )
+}
+
+fn inverse_jac_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    un_multi::<G::Scalar, G::Params, (G::Params, G::Jacobian)>(
+        py,
+        (x, names(gid).0, &z.p),
+        &[&z.p, &z.dd],
+        true,
+        None,
+        |p| {
+            let (y, j) = el::<G>(p).inverse_jac();
+            (y.params(), j)
+        },
+    )
+}
+
+fn pair_jac<'py, G: LieGroup, O: Array<G::Scalar>>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    value_tail: &[usize],
+    freeze_first: bool,
+    f: impl Fn(&G, &G) -> (O, G::Jacobian, G::Jacobian) + Send + Sync,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let pn = names(gid).0;
+    let z = dims::<G>();
+    bin_multi::<G::Scalar, G::Params, G::Params, (O, G::Jacobian, G::Jacobian)>(
+        py,
+        (a, pn, &z.p),
+        (b, pn, &z.p),
+        &[value_tail, &z.dd, &z.dd],
+        freeze_first,
+        None,
+        |x, y| f(&el::<G>(x), &el::<G>(y)),
+    )
+}
+
+fn compose_jac_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair_jac::<G, G::Params>(py, gid, a, b, &[G::PARAMS], true, |x, y| {
+        let (z, ja, jb) = x.compose_jac(y);
+        (z.params(), ja, jb)
+    })
+}
+
+fn between_jac_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair_jac::<G, G::Params>(py, gid, a, b, &[G::PARAMS], true, |x, y| {
+        let (z, ja, jb) = x.between_jac(y);
+        (z.params(), ja, jb)
+    })
+}
+
+fn minus_jac_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    left: bool,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    pair_jac::<G, G::Tangent>(py, gid, a, b, &[G::DOF], false, |x, y| {
+        if left {
+            x.minus_left_jac(y)
+        } else {
+            x.minus_right_jac(y)
+        }
+    })
+}
+
+fn plus_jac_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    v: &Bound<'py, PyAny>,
+    left: bool,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let (pn, tn) = names(gid);
+    let z = dims::<G>();
+    bin_multi::<G::Scalar, G::Params, G::Tangent, (G::Params, G::Jacobian, G::Jacobian)>(
+        py,
+        (x, pn, &z.p),
+        (v, tn, &z.d),
+        &[&z.p, &z.dd, &z.dd],
+        true,
+        Some(singular(tn)),
+        |p, t| {
+            let g = el::<G>(p);
+            let (y, jx, jt) = if left {
+                g.plus_left_jac(t)
+            } else {
+                g.plus_right_jac(t)
+            };
+            (y.params(), jx, jt)
+        },
+    )
+}
+
+fn act_jac_k<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    x: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let z = dims::<G>();
+    bin_multi::<G::Scalar, G::Params, G::Point, (G::Point, G::ActJacobian, G::PointJacobian)>(
+        py,
+        (x, names(gid).0, &z.p),
+        (p, "points", &z.n),
+        &[&z.n, &z.nd, &z.nn],
+        false,
+        None,
+        |q, v| el::<G>(q).act_jac(v),
+    )
+}
+
+// ------------------------------------------------------------- the table
+
+/// Calls `$k::<G>` for the group `gid` over the dtype of the array `$x`.
+macro_rules! call_k {
+    ($py:expr, $gid:expr, $x:expr, $k:ident($($arg:expr),*)) => {
+        with_group!($gid, Gr => match crate::dtype_of($x, Gr::PNAME)? {
+            crate::Dtype::F64 => $k::<<Gr as Group>::Of<f64>>($py, $gid, $($arg),*),
+            crate::Dtype::F32 => $k::<<Gr as Group>::Of<f32>>($py, $gid, $($arg),*),
+        }, else Err(unknown($gid)))
+    };
+}
+
+/// The table: one line per operation, `name(first array, other arguments:
+/// kind) [its Python signature] => generic kernel`. It defines the
+/// `_core.<name>` binding, registers it, and lists it in [`OPERATIONS`]
+/// (checked against `_core.pyi` by the tests).
+macro_rules! ops {
+    ($( $(#[$doc:meta])* $name:ident ( $x:ident $(, $arg:ident : $kind:ident)* ) [$($sig:tt)*] => $k:ident; )*) => {
+        $(
+            $(#[$doc])*
+            #[pyfunction]
+            #[pyo3(signature = ($($sig)*))]
+            pub(crate) fn $name<'py>(
+                py: Python<'py>,
+                gid: u8,
+                $x: &Bound<'py, PyAny>,
+                $($arg: ops!(@ty $kind)),*
+            ) -> PyResult<Bound<'py, PyAny>> {
+                call_k!(py, gid, $x, $k($x $(, ops!(@pass $kind $arg))*))
+            }
+        )*
+        /// Registers every operation of the table.
+        pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            $( m.add_function(wrap_pyfunction!($name, m)?)?; )*
+            Ok(())
+        }
+        /// `(name, Python signature)` of every operation of the table.
+        pub(crate) const OPERATIONS: &[(&str, &str)] = &[$( (stringify!($name), stringify!($($sig)*)) ),*];
+    };
+    (@ty arr) => { &Bound<'py, PyAny> };
+    (@ty out) => { Option<&Bound<'py, PyAny>> };
+    (@ty flag) => { bool };
+    (@pass arr $a:ident) => { $a };
+    (@pass out $a:ident) => { $a };
+    (@pass flag $a:ident) => { $a };
+}
+
+ops! {
+    /// Parameters `(..., P)` of `Exp(τ)` for tangent vectors `(..., D)`.
+    exp(v) [gid, v] => exp_k;
+    /// Tangent vectors `(..., D)` of the principal `Log(X)`.
+    log(x, out: out) [gid, x, out=None] => log_k;
+    /// Parameters of `X⁻¹`.
+    inverse(x) [gid, x] => inverse_k;
+    /// Parameters of `A ∘ B`, broadcast.
+    compose(a, b: arr) [gid, a, b] => compose_k;
+    /// Parameters of `A⁻¹ ∘ B` (SE(n): the translations subtracted first), broadcast.
+    between(a, b: arr) [gid, a, b] => between_k;
+    /// `A ⊖ B`: `Log(B⁻¹ A)`, or `Log(A B⁻¹)` with `left`, broadcast.
+    minus(a, b: arr, left: flag) [gid, a, b, left=false] => minus_k;
+    /// Parameters of `X ⊕ τ`: `X Exp(τ)`, or `Exp(τ) X` with `left`, broadcast.
+    plus(x, v: arr, left: flag) [gid, x, v, left=false] => plus_k;
+    /// `X p` for points `(..., N)`, broadcast.
+    act(x, p: arr, out: out) [gid, x, p, out=None] => act_k;
+    /// Matrices `(..., M, M)`.
+    as_matrix(x, out: out) [gid, x, out=None] => as_matrix_k;
+    /// Parameters from `(..., M, M)` matrices: validated and projected, or
+    /// (with `assume_valid`) converted without checks.
+    from_matrix(m, assume_valid: flag) [gid, m, assume_valid=false] => from_matrix_k;
+    /// Parameters of any finite non-degenerate scale, normalized.
+    from_params(x) [gid, x] => from_params_k;
+    /// Lie algebra matrices `(..., M, M)` of tangent vectors.
+    hat(v) [gid, v] => hat_k;
+    /// Tangent vectors of Lie algebra matrices.
+    vee(m) [gid, m] => vee_k;
+    /// `Ad(X)` `(..., D, D)`.
+    adjoint(x) [gid, x] => adjoint_k;
+    /// `ad(τ)` `(..., D, D)`.
+    ad(v) [gid, v] => ad_k;
+    /// `J_r(τ)`.
+    right_jacobian(v) [gid, v] => right_jacobian_k;
+    /// `J_r⁻¹(τ)`.
+    right_jacobian_inv(v) [gid, v] => right_jacobian_inv_k;
+    /// `J_l(τ)`.
+    left_jacobian(v) [gid, v] => left_jacobian_k;
+    /// `J_l⁻¹(τ)`.
+    left_jacobian_inv(v) [gid, v] => left_jacobian_inv_k;
+    /// `(params of Exp(τ), J_r(τ))`.
+    exp_jac(v) [gid, v] => exp_jac_k;
+    /// `(Log(X), J_r⁻¹)`.
+    log_jac(x) [gid, x] => log_jac_k;
+    /// `(params of X⁻¹, −Ad(X))`.
+    inverse_jac(x) [gid, x] => inverse_jac_k;
+    /// `(params of A ∘ B, Ad(B⁻¹), I)`.
+    compose_jac(a, b: arr) [gid, a, b] => compose_jac_k;
+    /// `(params of A⁻¹ ∘ B, −Ad(Z⁻¹), I)`.
+    between_jac(a, b: arr) [gid, a, b] => between_jac_k;
+    /// `(A ⊖ B, J_A, J_B)`.
+    minus_jac(a, b: arr, left: flag) [gid, a, b, left=false] => minus_jac_k;
+    /// `(params of X ⊕ τ, J_X, J_τ)`.
+    plus_jac(x, v: arr, left: flag) [gid, x, v, left=false] => plus_jac_k;
+    /// `(X p, ∂/∂X (..., N, D), ∂/∂p (..., N, N))`.
+    act_jac(x, p: arr) [gid, x, p] => act_jac_k;
+}
