@@ -1,63 +1,82 @@
-"""The accuracy report's bound (≤ 4 eps for every operation of every group,
-float64 and float32), asserted on its quick input set, and the yardstick it
-uses checked against the definitions.
+"""The accuracy rows (``liekit_ref.registry``: every operation of every
+group, float64 and float32), each asserted within its bound on the quick input
+set, and the yardstick they use checked against the definitions.
 
-``tools/accuracy_report.py`` writes ``docs/accuracy.md`` from the full input
-set; this file reuses its inputs, liekit calls and error measures
-(``--quick``: the same adversarial classes, thinned) and runs in ~20 s on two
-cores.
+``tools/accuracy_report.py`` writes ``docs/accuracy.md`` from the same
+registry on the full input set; here each row is one test case (``--quick``:
+the same adversarial classes, thinned), all measured once in parallel by the
+``quick_accuracy`` fixture (``tests/conftest.py``); ~20 s on two cores.
 """
 
 from __future__ import annotations
 
-import pathlib
+import os
+import re
+import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
-import reference_ops as R
+from liekit_ref import metrics as M
+from liekit_ref import reference as R
+from liekit_ref import registry
 from mpmath import mp, mpf
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))
-import accuracy_report as A  # noqa: E402
+import liekit
 
-BOUND = A.BOUND
-#: Rows above the bound, with the bound they do meet and why. Each entry is
-#: a bug report, not a tolerance: see docs/accuracy.md, "Rows above the target".
-#: (None at present.)
-KNOWN_ABOVE: dict[tuple[str, str], float] = {}
+ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture(scope="module")
-def report():
-    """The whole quick report, computed once, in parallel worker processes."""
-    rows, table, euler = A.run_all(quick=True)
-    return rows, table, euler
+def _case_id(case) -> str:
+    key, dtname = case
+    return re.sub(r"[^0-9A-Za-z_.()-]+", "_", key.replace("→", "to")) + "-" + dtname
 
 
-def test_every_row_within_the_bound(report):
-    rows, table, _ = report
-    failures = []
-    for i, row in enumerate(rows):
-        bound = KNOWN_ABOVE.get((row.group, row.op), BOUND)
-        for dt in ("float64", "float32"):
-            err, where, n = table[(i, dt)]
-            assert n > 0, (row.group, row.op)
-            if not err <= bound:
-                failures.append(f"{row.group} {row.op} ({dt}): {err:.3g} eps at {where}")
+@pytest.mark.parametrize("case", registry.cases(), ids=_case_id)
+def test_row_within_its_bound(case, quick_accuracy):
+    """Every registry row (Euler: all three operations), within its bound
+    (``Row.bound``; 4 eps for every row at present)."""
+    key, dtname = case
+    row = registry.row(key)
+    failures = row.failures(quick_accuracy[case], dtname)
     assert not failures, "\n".join(failures)
 
 
-def test_euler_within_the_bound_in_all_24_conventions(report):
-    _, _, euler = report
-    assert len(euler) == 48
-    for (seq, dt), res in euler.items():
-        # the float round trip from_euler(as_euler(q)) included: within the
-        # bound too (worst 3.5 eps over 2·10⁷ float64 samples, test_euler.py)
-        for op in ("from_euler", "as_euler", "round trip"):
-            err, where = res[op]
-            assert err <= BOUND, f"{op} {seq} ({dt}): {err:.3g} eps at {where}"
+def test_the_registry_is_complete_and_at_most_the_target():
+    """Every group has every operation; no row is allowed more than the
+    report's target (a row above it would be a bug report, not a tolerance)."""
+    rows = registry.rows(registry.Row)
+    ops = {g: {r.op for r in rows if r.group == g} for g in ("SO2", "SE2", "SO3", "SE3")}
+    assert len(ops["SO2"]) >= 31
+    assert ops["SE2"] == ops["SO2"] == ops["SE3"]
+    assert ops["SO3"] >= (ops["SO2"] - {"from_params"}) | {"from_quat"}
+    assert all(r.bound <= registry.BOUND for r in rows)
+    euler = registry.rows(registry.EulerRow)
+    assert sorted(r.seq for r in euler) == sorted(registry.EULER_SEQS)
+    assert len(euler) == 24
+    assert all(b <= registry.BOUND for r in euler for b in r.bounds.values())
+    assert len(registry.cases()) == 2 * (len(rows) + len(euler))
+
+
+def test_the_report_tool_runs_as_documented():
+    """``python3 tools/accuracy_report.py`` finds the support package without
+    any ``sys.path`` edit (``--help`` runs all its imports)."""
+    # from another directory, with the liekit this process tests
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(Path(liekit.__file__).resolve().parents[1]), env.get("PYTHONPATH", "")]
+    )
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "accuracy_report.py"), "--help"],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=Path(liekit.__file__).anchor,
+        env=env,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "--quick" in out.stdout
 
 
 def test_the_measures_can_fail():
@@ -68,13 +87,13 @@ def test_the_measures_can_fail():
     e = g.exp(tau)
     p = np.array([float(v) for v in g.params(e)])
     bad = p.copy()
-    bad[4:] *= 1 + 8 * A.eps_of(np.float64)
-    assert 7.5 < A.err_params(g, bad, e, A.eps_of(np.float64)) < 8.5
-    assert A.err_params(g, p, e, A.eps_of(np.float64)) <= 0.5
+    bad[4:] *= 1 + 8 * M.EPS64
+    assert 7.5 < M.err_params(g, bad, e, M.EPS64) < 8.5
+    assert M.err_params(g, p, e, M.EPS64) <= 0.5
     j = g.jr(tau)
     jf = np.array([[float(v) for v in r] for r in j])
     jf[0, 5] *= 1 + 1e-12
-    assert A.err_jac(g, jf, j, A.eps_of(np.float64)) > 100
+    assert M.err_jac(g, jf, j, M.EPS64) > 100
 
 
 # ----------------------------------------------------- the yardstick itself
@@ -171,7 +190,7 @@ def test_reference_euler_matches_scipy_in_all_24_conventions():
     from scipy.spatial.transform import Rotation
 
     rng = np.random.default_rng(3)
-    for seq in A.EULER_SEQS:
+    for seq in registry.EULER_SEQS:
         a = rng.uniform(-np.pi, np.pi, 3)
         q = np.array([float(v) for v in R.euler_quat(seq, a)])
         s = Rotation.from_euler(seq, a).as_quat()
