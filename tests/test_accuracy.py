@@ -5,12 +5,12 @@ power of ten), π − 10^-k (k = 1 … 15) and exactly π, exp, log, quaternion 
 matrix and rotation-vector conversions are within 4 eps in norm-wise relative
 error (float64), and within 4 float32-eps on float32 input.
 
-How it is measured (see ``reference.py``): the reference takes the exact value
-of the floating-point input (float32 input: the exact float32 values) and
-computes the exact result to 50+ digits; the error ``‖x − ref‖ / ‖ref‖`` is
-taken in mpmath against the unrounded reference, in units of the input type's
-eps (2^-52 or 2^-23). Quaternions are compared with the sign of ``±ref`` that
-is nearer (the same rotation).
+How it is measured (``liekit_ref``: its reference and metrics modules): the
+reference takes the exact value of the floating-point input (float32 input:
+the exact float32 values) and computes the exact result to 50+ digits; the
+error ``‖x − ref‖ / ‖ref‖`` is taken in mpmath against the unrounded
+reference, in units of the input type's eps (2^-52 or 2^-23). Quaternions are
+compared with the sign of ``±ref`` that is nearer (the same rotation).
 
 float32 angles: 1e-300 … 1e-38 are zero or subnormal in float32, where a
 relative error of a few eps cannot exist; float32 uses the powers of ten down
@@ -25,7 +25,9 @@ import functools
 
 import numpy as np
 import pytest
-import reference as ref
+from liekit_ref import metrics as M
+from liekit_ref import reference as ref
+from liekit_ref import wide as W
 
 from liekit import SO3
 
@@ -110,7 +112,7 @@ def test_reference_is_self_consistent():
         assert max(abs(back[i] - mpf(float(w[i]))) for i in range(3)) < tight * theta
         # a float matrix of the rotation maps back to the rotation vector (to rounding)
         r = ref.matrix_to_rotvec_mp(ref.to_float(b))
-        assert ref.rel_err(w, r, ref.EPS64) < 2
+        assert M.rel_err(w, r, M.EPS64) < 2
         # polar factor: R (I + S) -> R
         with mp.workdps(ref.DPS):
             s = [[mpf(1) / (50 + i + j) for j in range(3)] for i in range(3)]
@@ -128,10 +130,10 @@ def test_reference_is_self_consistent():
 @pytest.mark.parametrize("dtype", DTYPES)
 def test_exp_quaternion(dtype):
     w, quats, _ = _rotvec_data(dtype)
-    eps = ref.eps_of(dtype)
+    eps = M.eps_of(dtype)
     q = SO3.exp(w).as_quat()
     assert q.dtype == dtype
-    _check(ref.rel_err_batch(q, quats, eps, either_sign=True), "exp -> quat", w)
+    _check(M.rel_err_batch(q, quats, eps, either_sign=True), "exp -> quat", w)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -139,7 +141,7 @@ def test_from_rotvec_quaternion(dtype):
     w, quats, _ = _rotvec_data(dtype)
     q = SO3.from_rotvec(w).as_quat()
     assert q.dtype == dtype
-    errs = ref.rel_err_batch(q, quats, ref.eps_of(dtype), either_sign=True)
+    errs = M.rel_err_batch(q, quats, M.eps_of(dtype), either_sign=True)
     _check(errs, "from_rotvec -> quat", w)
 
 
@@ -149,7 +151,7 @@ def test_exp_matrix(dtype):
     w, _, mats = _rotvec_data(dtype)
     m = SO3.exp(w).as_matrix()
     assert m.dtype == dtype and m.shape == (len(w), 3, 3)
-    _check(ref.rel_err_batch(m, mats, ref.eps_of(dtype)), "exp -> matrix", w)
+    _check(M.rel_err_batch(m, mats, M.eps_of(dtype)), "exp -> matrix", w)
 
 
 # ---------------------------------------------------------------- log
@@ -164,10 +166,10 @@ def test_log(dtype, method):
     refs = [ref.log_mp(x) for x in q]
     out = getattr(SO3.from_quat(q), method)()
     assert out.dtype == dtype
-    errs = ref.rel_err_batch(out, refs, ref.eps_of(dtype), either_sign=q[:, 3] == 0)
+    errs = M.rel_err_batch(out, refs, M.eps_of(dtype), either_sign=q[:, 3] == 0)
     _check(errs, method, q)
     angles = np.linalg.norm(out.astype(np.float64), axis=-1)
-    assert np.all(angles <= np.pi * (1 + ref.eps_of(dtype)))
+    assert np.all(angles <= np.pi * (1 + M.eps_of(dtype)))
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -178,7 +180,7 @@ def test_log_of_exactly_pi(dtype):
     q = np.concatenate([u, np.zeros((16, 1))], axis=1).astype(dtype)
     out = SO3.from_quat(q).log()
     refs = [ref.log_mp(x) for x in q]
-    _check(ref.rel_err_batch(out, refs, ref.eps_of(dtype), either_sign=True), "log at pi", q)
+    _check(M.rel_err_batch(out, refs, M.eps_of(dtype), either_sign=True), "log at pi", q)
 
 
 # ------------------------------------------------- quaternion <-> matrix
@@ -190,7 +192,7 @@ def test_as_matrix(dtype):
     refs = [ref.quat_to_matrix_mp(x) for x in q]
     m = SO3.from_quat(q).as_matrix()
     assert m.dtype == dtype
-    _check(ref.rel_err_batch(m, refs, ref.eps_of(dtype)), "quat -> matrix", q)
+    _check(M.rel_err_batch(m, refs, M.eps_of(dtype)), "quat -> matrix", q)
 
 
 def _sign_free(refs_q, eps) -> np.ndarray:
@@ -205,14 +207,14 @@ def _sign_free(refs_q, eps) -> np.ndarray:
 
 
 def _check_from_matrix(m, dtype, what):
-    eps = ref.eps_of(dtype)
+    eps = M.eps_of(dtype)
     refs_q = [ref.matrix_to_quat_mp(x) for x in m]
     refs_w = [ref.log_mp(x) for x in refs_q]
     r = SO3.from_matrix(m)
     q = r.as_quat()
     assert q.dtype == dtype
-    _check(ref.rel_err_batch(q, refs_q, eps, either_sign=True), f"{what} -> quat", m)
-    errs = ref.rel_err_batch(r.as_rotvec(), refs_w, eps, either_sign=_sign_free(refs_q, eps))
+    _check(M.rel_err_batch(q, refs_q, eps, either_sign=True), f"{what} -> quat", m)
+    errs = M.rel_err_batch(r.as_rotvec(), refs_w, eps, either_sign=_sign_free(refs_q, eps))
     _check(errs, f"{what} -> rotvec", m)
 
 
@@ -277,7 +279,7 @@ def test_from_quat_normalization(dtype):
     refs = [ref.normalize_mp(x) for x in q]
     out = SO3.from_quat(q).as_quat()
     assert out.dtype == dtype
-    _check(ref.rel_err_batch(out, refs, ref.eps_of(dtype)), "from_quat", q)
+    _check(M.rel_err_batch(out, refs, M.eps_of(dtype)), "from_quat", q)
 
 
 # --------------------------------------------------- magnitude, axis-angle
@@ -289,7 +291,7 @@ def test_magnitude(dtype):
     refs = [ref.angle_mp(x) for x in q]
     out = np.asarray(SO3.from_quat(q).magnitude())
     assert out.dtype == dtype and out.shape == (len(q),)
-    _check(ref.rel_err_batch(out, refs, ref.eps_of(dtype)), "magnitude", q)
+    _check(M.rel_err_batch(out, refs, M.eps_of(dtype)), "magnitude", q)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -299,16 +301,16 @@ def test_as_axis_angle(dtype):
     q = _quat_data(dtype)
     axis, angle = SO3.from_quat(q).as_axis_angle()
     assert axis.dtype == dtype and np.asarray(angle).dtype == dtype
-    eps = ref.eps_of(dtype)
+    eps = M.eps_of(dtype)
     ident = np.all(q[:, :3] == 0, axis=1)
     assert ident.any()
     np.testing.assert_array_equal(axis[ident], np.tile([1.0, 0.0, 0.0], (ident.sum(), 1)))
     np.testing.assert_array_equal(angle[ident], 0.0)
     rest = ~ident
     refs = [ref.axis_angle_mp(x) for x in q[rest]]
-    errs_axis = ref.rel_err_batch(axis[rest], [r[0] for r in refs], eps, q[rest, 3] == 0)
+    errs_axis = M.rel_err_batch(axis[rest], [r[0] for r in refs], eps, q[rest, 3] == 0)
     _check(errs_axis, "axis", q[rest])
-    errs_angle = ref.rel_err_batch(angle[rest], [r[1] for r in refs], eps)
+    errs_angle = M.rel_err_batch(angle[rest], [r[1] for r in refs], eps)
     _check(errs_angle, "angle", q[rest])
 
 
@@ -318,7 +320,7 @@ def test_as_axis_angle(dtype):
 # rare worst case of an operation (the old ``1 − 2(y² + z²)`` matrix formula
 # reached 5 eps about once in 10^5 random quaternions and never in the list).
 # Here 2·10^5 random inputs per dtype are ranked by their error against the same
-# exact formulas evaluated in a wider float type (``reference.wide_*``), and the
+# exact formulas evaluated in a wider float type (``liekit_ref.wide``), and the
 # worst-ranked ones are measured against mpmath.
 
 SCREEN_N = 200_000
@@ -346,7 +348,7 @@ def _screen_data(dtype):
     rng = np.random.default_rng(SEED + 10)
     n = SCREEN_N
     w = (_screen_angles(rng, n, dtype)[:, None] * _unit_axes(rng, n)).astype(dtype)
-    q = ref.wide_exp_quat(w, np.float64).astype(dtype)
+    q = W.wide_exp_quat(w, np.float64).astype(dtype)
     q *= rng.choice(np.array([-1, 1], dtype=dtype), size=(n, 1))
     k = n // 50  # rotations by exactly π: w = 0 exactly
     q[:k] = np.concatenate([_unit_axes(rng, k), np.zeros((k, 1))], axis=1).astype(dtype)
@@ -358,8 +360,8 @@ def _screen_data(dtype):
     qs = (q * scale[:, None].astype(dtype)).astype(dtype)
     min_angle = 1e-2 if dtype == np.float64 else 1e-4  # where the wide polar ranks well
     keep = np.linalg.norm(w.astype(np.float64), axis=1) > min_angle
-    wd = ref.wide_dtype(dtype) or np.float64
-    m = ref.wide_quat_to_matrix(ref.wide_exp_quat(w[keep], wd), wd)
+    wd = W.wide_dtype(dtype) or np.float64
+    m = W.wide_quat_to_matrix(W.wide_exp_quat(w[keep], wd), wd)
     # a quarter of them non-orthogonal: M = R + δ E, δ = 10^U(-15, -2), ‖E‖_F = 1
     k = len(m) // 4
     e = rng.standard_normal((k, 3, 3))
@@ -372,7 +374,7 @@ def _screen_data(dtype):
 @functools.cache
 def _wide_polar_quat(dtype):
     """``wide_matrix_to_quat`` of the screening matrices (computed once)."""
-    return ref.wide_matrix_to_quat(_screen_data(dtype)["m"], ref.wide_dtype(dtype))
+    return W.wide_matrix_to_quat(_screen_data(dtype)["m"], W.wide_dtype(dtype))
 
 
 def _pi_mask(q):
@@ -385,40 +387,40 @@ def _near_pi_mask_from_matrix(refq, eps):
 
 # name: (input key, liekit, wide reference, mpmath reference, either-sign rule)
 _SCREEN_OPS = {
-    "exp -> quat": ("w", lambda x: SO3.exp(x).as_quat(), ref.wide_exp_quat, ref.exp_quat_mp, True),
+    "exp -> quat": ("w", lambda x: SO3.exp(x).as_quat(), W.wide_exp_quat, ref.exp_quat_mp, True),
     "exp -> matrix": (
         "w",
         lambda x: SO3.exp(x).as_matrix(),
-        lambda x, wd: ref.wide_quat_to_matrix(ref.wide_exp_quat(x, wd), wd),
+        lambda x, wd: W.wide_quat_to_matrix(W.wide_exp_quat(x, wd), wd),
         ref.exp_matrix_mp,
         False,
     ),
-    "log": ("q", lambda x: SO3.from_quat(x).log(), ref.wide_log, ref.log_mp, "pi"),
+    "log": ("q", lambda x: SO3.from_quat(x).log(), W.wide_log, ref.log_mp, "pi"),
     "as_matrix": (
         "q",
         lambda x: SO3.from_quat(x).as_matrix(),
-        ref.wide_quat_to_matrix,
+        W.wide_quat_to_matrix,
         ref.quat_to_matrix_mp,
         False,
     ),
     "from_quat": (
         "qs",
         lambda x: SO3.from_quat(x).as_quat(),
-        ref.wide_normalize,
+        W.wide_normalize,
         ref.normalize_mp,
         False,
     ),
     "magnitude": (
         "q",
         lambda x: np.asarray(SO3.from_quat(x).magnitude()),
-        ref.wide_angle,
+        W.wide_angle,
         ref.angle_mp,
         False,
     ),
     "as_axis_angle (axis)": (
         "q",
         lambda x: SO3.from_quat(x).as_axis_angle()[0],
-        ref.wide_axis,
+        W.wide_axis,
         lambda x: ref.axis_angle_mp(x)[0],
         "pi",
     ),
@@ -432,7 +434,7 @@ _SCREEN_OPS = {
     "from_matrix -> rotvec": (
         "m",
         lambda x: SO3.from_matrix(x).as_rotvec(),
-        lambda x, wd: ref.wide_log(_wide_polar_quat(x.dtype.type), wd),
+        lambda x, wd: W.wide_log(_wide_polar_quat(x.dtype.type), wd),
         ref.matrix_to_rotvec_mp,
         "matrix",
     ),
@@ -442,12 +444,12 @@ _SCREEN_OPS = {
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("op", list(_SCREEN_OPS))
 def test_worst_of_many_random(op, dtype):
-    wd = ref.wide_dtype(dtype)
+    wd = W.wide_dtype(dtype)
     if wd is None:
         pytest.skip("numpy.longdouble is plain double here: no wide type to rank float64 errors")
     key, fn, wide, exact, sign = _SCREEN_OPS[op]
     x = _screen_data(dtype)[key]
-    eps = ref.eps_of(dtype)
+    eps = M.eps_of(dtype)
     out = fn(x)
     assert out.dtype == dtype
     r = wide(x, wd)
@@ -457,10 +459,10 @@ def test_worst_of_many_random(op, dtype):
         either = _near_pi_mask_from_matrix(_wide_polar_quat(dtype), eps)
     else:
         either = sign
-    screened = ref.wide_rel_err(out, r, eps, either)
+    screened = W.wide_rel_err(out, r, eps, either)
     assert np.all(np.isfinite(screened)), op
     worst = np.argsort(screened)[-SCREEN_TOP:]
     refs = [exact(x[i]) for i in worst]
     mask = either[worst] if isinstance(either, np.ndarray) else either
-    errs = ref.rel_err_batch(out[worst], refs, eps, either_sign=mask)
+    errs = M.rel_err_batch(out[worst], refs, eps, either_sign=mask)
     _check(errs, f"{op} (worst of {len(x)} random)", x[worst])
