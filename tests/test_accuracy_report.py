@@ -5,7 +5,7 @@ set, and the yardstick they use checked against the definitions.
 ``tools/accuracy_report.py`` writes ``docs/accuracy.md`` from the same
 registry on the full input set; here each row is one test case (``--quick``:
 the same adversarial classes, thinned), all measured once in parallel by the
-``quick_accuracy`` fixture (``tests/conftest.py``); ~20 s on two cores.
+``quick_accuracy`` fixture (``tests/conftest.py``); ~10 s on two cores.
 """
 
 from __future__ import annotations
