@@ -1,26 +1,43 @@
-"""A high-precision reference for every operation of SO2, SE2, SO3 and SE3
+"""The high-precision reference of every operation of SO2, SE2, SO3 and SE3
 (mpmath, test-only; nothing here calls liekit).
 
-It extends ``reference.py`` (SO(3) conversions, the polar factor) to the four
-groups and to every operation: exp, log, compose, inverse, act, the matrix
-representation and its projection, hat/vee, the adjoints ``Ad`` and ``ad``,
-the four Jacobians ``J_r``, ``J_l``, ``J_r⁻¹``, ``J_l⁻¹``, the Jacobians of the
-action, and Euler angles in all 24 conventions.
-
-Inputs are float64/float32 arrays, converted *exactly* to ``mpf``; a rotation
-part is normalized exactly (``q / ‖q‖``), so the reference describes the exact
+Inputs are float64/float32 arrays, converted *exactly* to ``mpf`` (a binary
+float is a rational number; mpmath holds it without rounding); a rotation part
+is normalized exactly (``q / ‖q‖``), so the reference describes the exact
 element the floating-point parameters denote and any error measured against it
-is the error of the code under test alone.
+is the error of the code under test alone. Every function here, the small
+matrix helpers (:func:`mm`, :func:`inv`, …) included, works at :data:`DPS`
+digits at least (the precision policy of the package docstring), more where a
+formula cancels, as said at that function.
+
+Conventions (those of liekit): Hamilton quaternions ``[x, y, z, w]``, active
+rotations, principal-value logarithm with angle in ``[0, π]``; SO(2) elements
+``[cos θ, sin θ]``; tangents ``[ρ, φ]`` (translation first).
+
+Two layers:
+
+* SO(3) conversions as plain functions of float input (``*_mp``: exp as a
+  quaternion and by Rodrigues' matrix formula, log, angle, axis-angle,
+  quaternion normalization, quaternion → matrix, the polar factor of a
+  matrix and matrix → quaternion/rotation vector, Euler angles in all 24
+  conventions);
+* the groups (:data:`GROUPS`, one :class:`Ref` each): elements are held as a
+  rotation (a unit quaternion for the 3D groups, ``[cos θ, sin θ]`` for the 2D
+  ones) and a translation, with exp, log, compose, inverse, act, the matrix
+  and its projection, hat/vee, the adjoints ``Ad`` and ``ad``, the four
+  Jacobians ``J_r``, ``J_l``, ``J_r⁻¹``, ``J_l⁻¹`` and the Jacobians of the
+  action; plus :func:`numeric_jacobian` to check any Jacobian against its
+  definition.
 
 How each quantity is computed (chosen to be independent of liekit's formulas):
 
-* elements are held as a rotation (a unit quaternion ``[x, y, z, w]`` for the
-  3D groups, ``[cos θ, sin θ]`` for the 2D ones) and a translation; compose,
-  inverse and act are the exact group operations;
 * ``exp`` by the closed forms (Rodrigues, ``V = I + B[φ]× + C[φ]×²``) with the
   precision raised by four digits per decade of a small angle, so their
   cancellation is harmless; ``log`` by ``θ = 2 atan2(‖v‖, w)`` and by *solving*
-  ``V ρ = t`` (no closed-form inverse assumed);
+  ``V ρ = t`` (no closed-form inverse assumed); the quaternion → matrix map by
+  ``(w² − v·v) I + 2 v vᵀ + 2 w [v]×`` (a different arrangement from liekit's
+  entry formulas), the rotation-vector → matrix map by Rodrigues' formula with
+  ``1 − cos θ = 2 sin²(θ/2)`` (independent of the quaternion route);
 * ``Ad(X)`` by its block form (:meth:`Ref.adjoint`) and from its definition
   ``(Ad(X) τ)^ = X τ^ X⁻¹`` (:meth:`Ref.adjoint_definition`), ``ad(τ)`` from
   the commutator ``(ad(a) b)^ = [a^, b^]``;
@@ -34,11 +51,13 @@ How each quantity is computed (chosen to be independent of liekit's formulas):
   forms); the inverse Jacobians are the inverses of those matrices
   (Gauss-Jordan in mpmath), so no closed form of liekit's inverse
   coefficients (D, γ, the inverse block) is assumed;
-* the Jacobian of the action from ``∂(X Exp(δ) p)/∂δ_i = X e_i^ p̃``.
-
-:func:`numeric_jacobian` differentiates any definition ``f(X ⊕ δ) ⊖ f(X)``
-numerically at high precision; the tests use it to guard the yardstick (the
-series and closed forms above against the definitions).
+* the Jacobian of the action from ``∂(X Exp(δ) p)/∂δ_i = X e_i^ p̃``;
+* the projection of a matrix onto the rotations by the polar factor
+  ``M (MᵀM)^(-1/2)`` (Newton's iteration, :func:`polar_mp`), at a precision
+  raised by the number of digits the skew part of ``M`` lies below 1 (its
+  skew part carries the rotation vector and is a difference of nearly equal
+  numbers near the identity: ``θ = 1e-300`` needs about 350 digits);
+* Euler angles as products of exact elemental rotations (:func:`euler_quat`).
 """
 
 from __future__ import annotations
@@ -47,23 +66,43 @@ import functools
 
 import mpmath
 import numpy as np
-import reference as ref3
 from mpmath import mp, mpf
 
-DPS = 32
-"""Working precision (decimal digits)."""
+DPS = 50
+"""The working precision (decimal digits) of every function here: the
+package's one precision policy (see ``liekit_ref.__doc__``)."""
 
 __all__ = [
     "DPS",
     "GROUPS",
     "Elem",
     "Ref",
+    "angle_mp",
+    "axis_angle_mp",
     "euler_quat",
+    "exp_matrix_mp",
+    "exp_quat_mp",
+    "eye",
     "inv",
+    "log_mp",
+    "madd",
+    "matrix_to_quat_mp",
+    "matrix_to_rotvec_mp",
+    "mm",
     "mpv",
+    "mscale",
+    "mv",
+    "norm",
+    "normalize_mp",
     "numeric_jacobian",
+    "polar_mp",
+    "quat_log",
     "quat_mul",
+    "quat_to_matrix_mp",
     "rot_angle",
+    "to_float",
+    "tr",
+    "zeros",
 ]
 
 
@@ -84,7 +123,24 @@ def mpv(x) -> list:
     an mp list (copied)."""
     if isinstance(x, list) and all(isinstance(v, mpf) for v in x):
         return list(x)
+    # float32 -> float is exact, float -> mpf is exact
     return [mpf(float(v)) for v in np.asarray(x).ravel()]
+
+
+def _mat(m) -> list:
+    """An exact nested list of ``mpf`` of a square float matrix (or mp rows)."""
+    if isinstance(m, list) and all(isinstance(r, list) for r in m):
+        return [mpv(r) for r in m]
+    a = np.asarray(m)
+    return [mpv(a[i]) for i in range(a.shape[0])]
+
+
+def to_float(ref, dtype=np.float64) -> np.ndarray:
+    """Rounds an mp vector or matrix (nested lists) to a NumPy array, for use as
+    a plain expected *input* (never for error measurement: for float32 the value
+    is rounded to float64 then to float32, a double rounding that can be off by
+    one float32 ulp in rare ties)."""
+    return np.array(ref, dtype=np.float64).astype(dtype)
 
 
 # ------------------------------------------------------------ small matrices
@@ -98,6 +154,7 @@ def eye(n: int) -> list:
     return [[mpf(int(i == j)) for j in range(n)] for i in range(n)]
 
 
+@_prec
 def mm(a, b) -> list:
     """Matrix product (nested lists)."""
     bt = list(zip(*b, strict=True))
@@ -106,6 +163,7 @@ def mm(a, b) -> list:
     return [[mpmath.fdot(row, col) for col in bt] for row in a]
 
 
+@_prec
 def mv(a, v) -> list:
     if len(v) == 3:
         return [r[0] * v[0] + r[1] * v[1] + r[2] * v[2] for r in a]
@@ -116,15 +174,18 @@ def tr(a) -> list:
     return [list(r) for r in zip(*a, strict=True)]
 
 
+@_prec
 def madd(a, b, k=1) -> list:
     """``a + k b``."""
     return [[x + k * y for x, y in zip(ra, rb, strict=True)] for ra, rb in zip(a, b, strict=True)]
 
 
+@_prec
 def mscale(k, a) -> list:
     return [[k * x for x in r] for r in a]
 
 
+@_prec
 def inv(a) -> list:
     """Inverse of a square mp matrix by Gauss-Jordan with partial pivoting."""
     n = len(a)
@@ -143,12 +204,10 @@ def inv(a) -> list:
     return [r[n:] for r in m]
 
 
-def _norm(v) -> mpf:
+@_prec
+def norm(v) -> mpf:
+    """The 2-norm of an mp vector (``fsum`` of squares: no cancellation)."""
     return mpmath.sqrt(mpmath.fsum(x * x for x in v))
-
-
-def _cross(a, b) -> list:
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def _skew3(w) -> list:
@@ -167,6 +226,7 @@ def _extra_digits(theta) -> int:
 # --------------------------------------------------------------- quaternions
 
 
+@_prec
 def quat_mul(a, b) -> list:
     """Hamilton product ``a ⊗ b`` of ``[x, y, z, w]`` quaternions."""
     ax, ay, az, aw = a
@@ -179,35 +239,77 @@ def quat_mul(a, b) -> list:
     ]
 
 
-def _quat_normalize(q) -> list:
-    n = _norm(q)
+@_prec
+def normalize_mp(q) -> list:
+    """``q / ‖q‖`` (exact input, so norms 1e200 or 1e-200 are no problem)."""
+    q = mpv(q)
+    n = norm(q)
     if n == 0:
         raise ValueError("zero quaternion")
     return [x / n for x in q]
 
 
-def _quat_log(q, near=None, either_tol=0.0) -> list:
-    """Principal rotation vector of a unit quaternion; when ``|w| ≤ either_tol``
-    (a rotation within rounding of π, where both ``±`` answers are valid) the
-    one of ``ω``, ``ω − 2π ω̂`` nearer to ``near`` is returned."""
+@_prec
+def quat_log(q, near=None, either_tol=0.0) -> list:
+    """Principal rotation vector of a *unit* mp quaternion: with ``q`` flipped
+    to ``w ≥ 0``, ``θ = 2 atan2(‖v‖, w)``, ``ω = θ v / ‖v‖``. When
+    ``|w| ≤ either_tol`` (a rotation within rounding of π, where both ``±``
+    answers are valid) the one of ``ω``, ``ω − 2π ω̂`` nearer to ``near`` is
+    returned (for ``w = 0`` exactly the angle is π and ``−ω`` is equally
+    correct)."""
     if q[3] < 0:
         q = [-x for x in q]
-    n = _norm(q[:3])
+    n = norm(q[:3])
     if n == 0:
         return [mpf(0)] * 3
     theta = 2 * mpmath.atan2(n, q[3])
     w = [theta / n * x for x in q[:3]]
     if near is not None and abs(q[3]) <= either_tol:
         alt = [x - 2 * mp.pi * x / theta for x in w]
-        if _norm([a - b for a, b in zip(alt, near, strict=True)]) < _norm(
+        if norm([a - b for a, b in zip(alt, near, strict=True)]) < norm(
             [a - b for a, b in zip(w, near, strict=True)]
         ):
             return alt
     return w
 
 
-def quat_to_matrix(q) -> list:
-    """Rotation matrix of a unit quaternion: ``(w² − v·v) I + 2 v vᵀ + 2 w [v]×``."""
+@_prec
+def log_mp(q) -> list:
+    """``Log(q / ‖q‖)``: the principal rotation vector of a float quaternion of
+    any norm, angle ``θ ∈ [0, π]`` (:func:`quat_log`)."""
+    return quat_log(normalize_mp(q))
+
+
+@_prec
+def exp_quat_mp(w) -> list:
+    """``Exp(ω)`` as the quaternion ``[sin(θ/2) ω/θ, cos(θ/2)]``, ``θ = ‖ω‖``."""
+    w = mpv(w)
+    theta = norm(w)
+    if theta == 0:
+        return [mpf(0), mpf(0), mpf(0), mpf(1)]
+    s = mpmath.sin(theta / 2) / theta
+    return [s * w[0], s * w[1], s * w[2], mpmath.cos(theta / 2)]
+
+
+@_prec
+def exp_matrix_mp(w) -> list:
+    """``Exp(ω)`` as a matrix by Rodrigues' formula (seed eq. 10, corrected):
+    ``I + sin θ [r]× + (1 − cos θ) [r]×²`` with ``1 − cos θ = 2 sin²(θ/2)``
+    (no cancellation at tiny θ). Independent of the quaternion route."""
+    w = mpv(w)
+    theta = norm(w)
+    if theta == 0:
+        return eye(3)
+    k = _skew3([x / theta for x in w])
+    k2 = mm(k, k)
+    s = mpmath.sin(theta)
+    c1 = 2 * mpmath.sin(theta / 2) ** 2
+    e = eye(3)
+    return [[e[i][j] + s * k[i][j] + c1 * k2[i][j] for j in range(3)] for i in range(3)]
+
+
+def _quat_matrix(q) -> list:
+    """Rotation matrix of a *unit* mp quaternion: ``(w² − v·v) I + 2 v vᵀ + 2 w [v]×``."""
     x, y, z, w = q
     v = [x, y, z]
     a = w * w - (x * x + y * y + z * z)
@@ -218,22 +320,36 @@ def quat_to_matrix(q) -> list:
     ]
 
 
-def _quat_exp(w) -> list:
-    theta = _norm(w)
-    if theta == 0:
-        return [mpf(0), mpf(0), mpf(0), mpf(1)]
-    s = mpmath.sin(theta / 2) / theta
-    return [s * w[0], s * w[1], s * w[2], mpmath.cos(theta / 2)]
+@_prec
+def quat_to_matrix_mp(q) -> list:
+    """Rotation matrix of ``q / ‖q‖`` for a float quaternion of any norm."""
+    return _quat_matrix(normalize_mp(q))
+
+
+@_prec
+def angle_mp(q) -> mpf:
+    """Rotation angle ``θ ∈ [0, π]`` of ``q / ‖q‖``: ``2 atan2(‖v‖, |w|)``."""
+    q = mpv(q)
+    return 2 * mpmath.atan2(norm(q[:3]), abs(q[3]))
+
+
+@_prec
+def axis_angle_mp(q) -> tuple[list, mpf]:
+    """Unit axis ``sign(w) v/‖v‖`` and angle ``θ ∈ [0, π]`` of ``q`` (``v ≠ 0``)."""
+    q = mpv(q)
+    n = norm(q[:3])
+    s = -1 if q[3] < 0 else 1
+    return [s * x / n for x in q[:3]], angle_mp(q)
 
 
 @_prec
 def rot_angle(q1, q2) -> mpf:
     """Angle of the rotation ``q1⁻¹ q2`` between two quaternions (any norm, any
     sign): ``2 atan2(‖v‖, |w|)`` of ``q1* ⊗ q2`` normalized."""
-    a = _quat_normalize(mpv(q1))
-    b = _quat_normalize(mpv(q2))
+    a = normalize_mp(q1)
+    b = normalize_mp(q2)
     d = quat_mul([-a[0], -a[1], -a[2], a[3]], b)
-    return 2 * mpmath.atan2(_norm(d[:3]), abs(d[3]))
+    return 2 * mpmath.atan2(norm(d[:3]), abs(d[3]))
 
 
 @_prec
@@ -252,26 +368,95 @@ def euler_quat(seq: str, angles) -> list:
     return quat_mul(quat_mul(qs[0], qs[1]), qs[2])
 
 
-# ------------------------------------------------------------ 2D rotations
+# -------------------------------------------------------- the polar factor
 
 
-def _polar2(m) -> list:
-    """Orthogonal polar factor of a 2x2 matrix by Newton's iteration
-    ``X ← (X + X^{-T})/2``, with the precision raised by as many digits as the
-    skew part lies below 1 (as ``reference.polar_mp``)."""
-    skew = abs(m[0][1] - m[1][0])
-    extra = 0 if skew == 0 else min(400, max(0, int(-mpmath.floor(mpmath.log10(skew)))))
-    with mp.workdps(max(DPS, mp.dps) + extra + 10):
-        x = [[+v for v in r] for r in m]
-        tol = mpf(10) ** (-(DPS + extra))
+def _polar_dps(m) -> int:
+    """The working precision (at least ``DPS``) plus the number of decimal
+    digits the skew part of ``m`` lies below 1 (at most 400 more)."""
+    base = max(DPS, mp.dps)
+    n = len(m)
+    skew = max(abs(m[i][j] - m[j][i]) for i in range(n) for j in range(n))
+    if skew == 0:
+        return base
+    return base + min(400, max(0, int(-mpmath.floor(mpmath.log10(skew)))))
+
+
+def polar_mp(m) -> list:
+    """The orthogonal polar factor ``M (MᵀM)^(-1/2)`` of a square matrix.
+
+    It is the orthogonal matrix nearest to ``M`` in the Frobenius norm (a
+    rotation when ``det M > 0``). Computed by Newton's iteration
+    ``X ← (X + X^{-T})/2`` from ``X = M``, which converges quadratically to the
+    polar factor of any non-singular matrix (Higham, "Functions of Matrices",
+    §8.3), at ``DPS`` plus as many digits as the skew part of ``M`` lies below 1
+    (see the module docstring), plus 10 guard digits. An exactly symmetric
+    ``M`` has a symmetric polar factor; the result is symmetrized then, so the
+    identity gives exactly zero skew part and a zero rotation vector.
+    """
+    m = _mat(m)
+    n = len(m)
+    dps = _polar_dps(m)
+    with mp.workdps(dps + 10):
+        x = [[+v for v in row] for row in m]
+        tol = mpf(10) ** (-dps)
         for _ in range(200):
             xit = tr(inv(x))
-            nxt = [[(x[i][j] + xit[i][j]) / 2 for j in range(2)] for i in range(2)]
-            change = max(abs(nxt[i][j] - x[i][j]) for i in range(2) for j in range(2))
+            nxt = [[(x[i][j] + xit[i][j]) / 2 for j in range(n)] for i in range(n)]
+            change = max(abs(nxt[i][j] - x[i][j]) for i in range(n) for j in range(n))
             x = nxt
             if change < tol:
                 break
+        else:  # pragma: no cover - Newton's polar iteration always converges here
+            raise RuntimeError("polar iteration did not converge")
+        if all(m[i][j] == m[j][i] for i in range(n) for j in range(n)):
+            x = [[(x[i][j] + x[j][i]) / 2 for j in range(n)] for i in range(n)]
         return x
+
+
+def matrix_to_quat_mp(m) -> list:
+    """Unit quaternion (``w ≥ 0``) of the rotation nearest to the 3x3 ``M``.
+
+    The polar factor ``R`` of :func:`polar_mp`, then the largest of the four
+    pivots ``4q_k² = 1 ± R₀₀ ± R₁₁ ± R₂₂``: its quaternion component is a square
+    root, the other three are sums or differences of off-diagonal entries of
+    ``R`` divided by ``4 q_k``; at the precision of the polar factor this has
+    no cancellation in the quantities that matter. Raises for ``det M ≤ 0``.
+    """
+    m = _mat(m)
+    r = polar_mp(m)
+    with mp.workdps(_polar_dps(m)):  # the polar factor's precision
+        det = mpmath.fsum(
+            r[0][j]
+            * (r[1][(j + 1) % 3] * r[2][(j + 2) % 3] - r[1][(j + 2) % 3] * r[2][(j + 1) % 3])
+            for j in range(3)
+        )
+        if det <= 0:
+            raise ValueError("det <= 0: not a rotation")
+        d0, d1, d2 = r[0][0], r[1][1], r[2][2]
+        piv = [1 + d0 - d1 - d2, 1 - d0 + d1 - d2, 1 - d0 - d1 + d2, 1 + d0 + d1 + d2]
+        k = max(range(4), key=lambda i: piv[i])
+        s = 2 * mpmath.sqrt(piv[k])  # = 4 |q_k|
+        xy, xz, yz = r[0][1] + r[1][0], r[0][2] + r[2][0], r[1][2] + r[2][1]
+        xw, yw, zw = r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]
+        if k == 0:
+            q = [s / 4, xy / s, xz / s, xw / s]
+        elif k == 1:
+            q = [xy / s, s / 4, yz / s, yw / s]
+        elif k == 2:
+            q = [xz / s, yz / s, s / 4, zw / s]
+        else:
+            q = [xw / s, yw / s, zw / s, s / 4]
+        n = norm(q)
+        q = [v / n for v in q]
+        if q[3] < 0:
+            q = [-v for v in q]
+        return q
+
+
+def matrix_to_rotvec_mp(m) -> list:
+    """Principal rotation vector of the rotation nearest to ``M``."""
+    return log_mp(matrix_to_quat_mp(m))
 
 
 # ------------------------------------------------------------------ groups
@@ -406,14 +591,14 @@ class Ref:
     @_prec
     def from_matrix(self, m) -> Elem:
         """The element of the rotation nearest (Frobenius) to the rotation block
-        of ``m``; the translation column as given."""
+        of ``m`` (:func:`polar_mp`); the translation column as given."""
         a = np.asarray(m, dtype=np.float64)
         d = self.point_dim
         blk = a[:d, :d]
         if d == 3:
-            rot = ref3.matrix_to_quat_mp(blk)
+            rot = matrix_to_quat_mp(blk)
         else:
-            p = _polar2([[mpf(float(v)) for v in r] for r in blk])
+            p = polar_mp(blk)
             rot = self._rot_norm([p[0][0], p[1][0]])
         return Elem(rot, mpv(a[:d, d]) if self.has_t else None)
 
@@ -473,11 +658,6 @@ class Ref:
         return tr(cols)
 
     @_prec
-    def _dexp(self, tau) -> tuple[list, list]:
-        """``(J_r, J_l)`` by the closed forms at raised precision (fast)."""
-        return self.jr(tau), self.jl(tau)
-
-    @_prec
     def dexp_series(self, tau) -> tuple[list, list]:
         """``(J_r, J_l)`` by the series ``Σ (∓ad τ)^k/(k+1)!`` (the definition;
         slow: the tests check the closed forms against it)."""
@@ -529,7 +709,7 @@ def _dexp_series(g: Ref, tau) -> tuple[list, list]:
     """
     tau = list(tau)
     rho, phi = g._split(tau)
-    theta = _norm(phi)
+    theta = norm(phi)
     tol = mpf(10) ** (-(mp.dps + 2))
     if g.name in ("SO3", "SE3"):
         return _dexp_series_3d(phi, rho, theta, tol)
@@ -664,7 +844,7 @@ def _jl_closed(g: Ref, tau) -> list:
         b = [r1 * s2 - r2 * c2, r1 * c2 + r2 * s2]
         z, o = mpf(0), mpf(1)
         return [[+a, +c, b[0]], [-c, +a, b[1]], [z, z, o]]
-    theta = _norm(phi)
+    theta = norm(phi)
     k = _skew3(phi)
     k2 = mm(k, k)
     if theta == 0:
@@ -692,7 +872,10 @@ def _jl_closed(g: Ref, tau) -> list:
 
 class _SO3Rot:
     def _rot_norm(self, r):
-        return _quat_normalize(r)
+        n = norm(r)
+        if n == 0:
+            raise ValueError("zero quaternion")
+        return [x / n for x in r]
 
     def _rot_mul(self, a, b):
         return quat_mul(a, b)
@@ -701,16 +884,17 @@ class _SO3Rot:
         return [-a[0], -a[1], -a[2], a[3]]
 
     def _rot_exp(self, phi):
-        return _quat_exp(phi)
+        return exp_quat_mp(phi)
 
     def _rot_log(self, r, near=None, either_tol=0.0):
-        return _quat_log(r, near, either_tol)
+        return quat_log(r, near, either_tol)
 
+    @_prec
     def rot_matrix(self, r):
-        return quat_to_matrix(r)
+        return _quat_matrix(r)
 
     def _v(self, phi):
-        theta = _norm(phi)
+        theta = norm(phi)
         if theta == 0:
             return eye(3)
         with mp.workdps(mp.dps + _extra_digits(theta)):
@@ -723,7 +907,7 @@ class _SO3Rot:
 
 class _SO2Rot:
     def _rot_norm(self, r):
-        n = _norm(r)
+        n = norm(r)
         if n == 0:
             raise ValueError("zero rotation")
         return [r[0] / n, r[1] / n]
@@ -748,6 +932,7 @@ class _SO2Rot:
                 th = alt
         return [th]
 
+    @_prec
     def rot_matrix(self, r):
         c, s = r
         return [[c, -s], [s, c]]
@@ -765,9 +950,11 @@ class _SO2Rot:
 class RefSO3(_SO3Rot, Ref):
     name, dof, param_dim, point_dim, n, has_t, rot_dof = "SO3", 3, 4, 3, 3, False, 3
 
+    @_prec
     def hat(self, tau):
         return _skew3(tau)
 
+    @_prec
     def vee(self, m):
         return [(m[2][1] - m[1][2]) / 2, (m[0][2] - m[2][0]) / 2, (m[1][0] - m[0][1]) / 2]
 
@@ -775,10 +962,12 @@ class RefSO3(_SO3Rot, Ref):
 class RefSE3(_SO3Rot, Ref):
     name, dof, param_dim, point_dim, n, has_t, rot_dof = "SE3", 6, 7, 3, 4, True, 3
 
+    @_prec
     def hat(self, tau):
         k = _skew3(tau[3:])
         return [k[i] + [tau[i]] for i in range(3)] + [[mpf(0)] * 4]
 
+    @_prec
     def vee(self, m):
         return [m[0][3], m[1][3], m[2][3]] + [
             (m[2][1] - m[1][2]) / 2,
@@ -790,10 +979,12 @@ class RefSE3(_SO3Rot, Ref):
 class RefSO2(_SO2Rot, Ref):
     name, dof, param_dim, point_dim, n, has_t, rot_dof = "SO2", 1, 2, 2, 2, False, 1
 
+    @_prec
     def hat(self, tau):
         z = mpf(0)
         return [[z, -tau[0]], [tau[0], z]]
 
+    @_prec
     def vee(self, m):
         return [(m[1][0] - m[0][1]) / 2]
 
@@ -801,10 +992,12 @@ class RefSO2(_SO2Rot, Ref):
 class RefSE2(_SO2Rot, Ref):
     name, dof, param_dim, point_dim, n, has_t, rot_dof = "SE2", 3, 4, 2, 3, True, 1
 
+    @_prec
     def hat(self, tau):
         z = mpf(0)
         return [[z, -tau[2], tau[0]], [tau[2], z, tau[1]], [z, z, z]]
 
+    @_prec
     def vee(self, m):
         return [m[0][2], m[1][2], (m[1][0] - m[0][1]) / 2]
 
