@@ -335,7 +335,7 @@ pub fn zip_arrays<T, U, A, B, O, const W: bool>(
                 let ia = a[start * la..(start + m) * la].chunks_exact(la);
                 let ib = b[start * lb..(start + m) * lb].chunks_exact(lb);
                 for ((oc, x), y) in o.chunks_exact_mut(lo).zip(ia).zip(ib) {
-                    oc.copy_from_slice(f(A::from_slice(x), B::from_slice(y)).as_ref());
+                    f(A::from_slice(x), B::from_slice(y)).write_to(oc);
                 }
             },
         );
@@ -349,7 +349,7 @@ pub fn zip_arrays<T, U, A, B, O, const W: bool>(
                 let m = o.len() / lo;
                 let ib = b[start * lb..(start + m) * lb].chunks_exact(lb);
                 for (oc, y) in o.chunks_exact_mut(lo).zip(ib) {
-                    oc.copy_from_slice(f(x, B::from_slice(y)).as_ref());
+                    f(x, B::from_slice(y)).write_to(oc);
                 }
             },
         );
@@ -363,7 +363,7 @@ pub fn zip_arrays<T, U, A, B, O, const W: bool>(
                 let m = o.len() / lo;
                 let ia = a[start * la..(start + m) * la].chunks_exact(la);
                 for (oc, x) in o.chunks_exact_mut(lo).zip(ia) {
-                    oc.copy_from_slice(f(A::from_slice(x), y).as_ref());
+                    f(A::from_slice(x), y).write_to(oc);
                 }
             },
         );
@@ -378,7 +378,7 @@ pub fn zip_arrays<T, U, A, B, O, const W: bool>(
                 let mut w = Walker::new(out_shape, &sa, &sb, start);
                 for oc in o.chunks_exact_mut(lo) {
                     let (ia, ib) = w.next();
-                    oc.copy_from_slice(f(chunk(a, ia), chunk(b, ib)).as_ref());
+                    f(chunk(a, ia), chunk(b, ib)).write_to(oc);
                 }
             },
         );
@@ -482,7 +482,7 @@ pub fn map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
         |start, o| {
             let i = &inp[start * la..start * la + o.len() / lo * la];
             for (x, oc) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)) {
-                oc.copy_from_slice(f(A::from_slice(x)).as_ref());
+                f(A::from_slice(x)).write_to(oc);
             }
         },
     );
@@ -567,7 +567,7 @@ pub fn try_map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
             let i = &inp[start * la..start * la + o.len() / lo * la];
             for (k, (x, oc)) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)).enumerate() {
                 match f(A::from_slice(x)) {
-                    Ok(v) => oc.copy_from_slice(v.as_ref()),
+                    Ok(v) => v.write_to(oc),
                     Err(reason) => {
                         let index = start + k;
                         let mut g = first.lock().unwrap();
@@ -603,8 +603,8 @@ impl<T: Real, A: Array<T>, B: Array<T>> Multi<T> for (A, B) {
     }
     #[inline(always)]
     fn write(&self, outs: &mut [&mut [T]], i: usize) {
-        outs[0][i * A::LEN..(i + 1) * A::LEN].copy_from_slice(self.0.as_ref());
-        outs[1][i * B::LEN..(i + 1) * B::LEN].copy_from_slice(self.1.as_ref());
+        self.0.write_to(&mut outs[0][i * A::LEN..(i + 1) * A::LEN]);
+        self.1.write_to(&mut outs[1][i * B::LEN..(i + 1) * B::LEN]);
     }
 }
 
@@ -614,9 +614,9 @@ impl<T: Real, A: Array<T>, B: Array<T>, C: Array<T>> Multi<T> for (A, B, C) {
     }
     #[inline(always)]
     fn write(&self, outs: &mut [&mut [T]], i: usize) {
-        outs[0][i * A::LEN..(i + 1) * A::LEN].copy_from_slice(self.0.as_ref());
-        outs[1][i * B::LEN..(i + 1) * B::LEN].copy_from_slice(self.1.as_ref());
-        outs[2][i * C::LEN..(i + 1) * C::LEN].copy_from_slice(self.2.as_ref());
+        self.0.write_to(&mut outs[0][i * A::LEN..(i + 1) * A::LEN]);
+        self.1.write_to(&mut outs[1][i * B::LEN..(i + 1) * B::LEN]);
+        self.2.write_to(&mut outs[2][i * C::LEN..(i + 1) * C::LEN]);
     }
 }
 

@@ -33,6 +33,11 @@ pub trait Array<T>:
     /// The array a slice of exactly [`LEN`](Array::LEN) scalars is (panics
     /// on any other length).
     fn from_slice(s: &[T]) -> &Self;
+    /// The array of `f(0), f(1), …` (as `core::array::from_fn`).
+    fn from_fn(f: impl FnMut(usize) -> T) -> Self;
+    /// Copies the array into `out` (exactly [`LEN`](Array::LEN) scalars):
+    /// the batch loops' store, a plain fixed-size copy.
+    fn write_to(&self, out: &mut [T]);
     /// A copy of the first [`LEN`](Array::LEN) scalars of `s`.
     #[inline(always)]
     fn copy_from(s: &[T]) -> Self {
@@ -49,6 +54,15 @@ impl<T: Real, const N: usize> Array<T> for [T; N] {
     #[inline(always)]
     fn from_slice(s: &[T]) -> &Self {
         s.try_into().expect("slice of the array's length")
+    }
+    #[inline(always)]
+    fn from_fn(f: impl FnMut(usize) -> T) -> Self {
+        core::array::from_fn(f)
+    }
+    #[inline(always)]
+    fn write_to(&self, out: &mut [T]) {
+        let o: &mut [T; N] = out.try_into().expect("slice of the array's length");
+        *o = *self;
     }
 }
 
@@ -286,6 +300,7 @@ pub fn mat_mul<T: Real, J: Array<T>>(a: &J, b: &J, n: usize) -> J {
 }
 
 /// `−a` for any array.
+#[inline(always)]
 pub fn negated<T: Real, A: Array<T>>(a: &A) -> A {
     let mut b = *a;
     for x in b.as_mut() {

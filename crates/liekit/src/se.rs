@@ -123,12 +123,21 @@ fn add<T: Real, A: Array<T>>(a: &A, b: &A, sign: T) -> A {
     c
 }
 
+/// `dst = src`, element by element (a plain loop the vectorizer sees
+/// through, unlike a `memcpy` of a slice).
+#[inline(always)]
+fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d = *s;
+    }
+}
+
 /// Writes the `rows × cols` row-major `block` into the `n`-column row-major
 /// `out` at (`r0`, `c0`).
 #[inline(always)]
 fn put<T: Real>(out: &mut [T], n: usize, r0: usize, c0: usize, block: &[T], cols: usize) {
     for (i, row) in block.chunks_exact(cols).enumerate() {
-        out[(r0 + i) * n + c0..(r0 + i) * n + c0 + cols].copy_from_slice(row);
+        copy(&mut out[(r0 + i) * n + c0..(r0 + i) * n + c0 + cols], row);
     }
 }
 
@@ -159,8 +168,8 @@ impl<R: SeRotation> Se<R> {
     fn join(rho: &R::Point, phi: &R::Tangent) -> R::SeTangent {
         let mut tau = R::SeTangent::zeroed();
         let o = tau.as_mut();
-        o[..R::POINT_DIM].copy_from_slice(rho.as_ref());
-        o[R::POINT_DIM..].copy_from_slice(phi.as_ref());
+        copy(&mut o[..R::POINT_DIM], rho.as_ref());
+        copy(&mut o[R::POINT_DIM..], phi.as_ref());
         tau
     }
     /// The rotation block and the translation column of a homogeneous matrix.
@@ -171,7 +180,7 @@ impl<R: SeRotation> Se<R> {
         let mut r = R::Matrix::zeroed();
         let mut t = R::Point::zeroed();
         for i in 0..n {
-            r.as_mut()[i * n..(i + 1) * n].copy_from_slice(&m[i * (n + 1)..i * (n + 1) + n]);
+            copy(&mut r.as_mut()[i * n..(i + 1) * n], &m[i * (n + 1)..i * (n + 1) + n]);
             t.as_mut()[i] = m[i * (n + 1) + n];
         }
         (r, t)
@@ -192,12 +201,14 @@ impl<R: SeRotation> LieGroup for Se<R> {
     const MATRIX_DIM: usize = R::POINT_DIM + 1;
     const POINT_DIM: usize = R::POINT_DIM;
 
+    #[inline]
     fn identity() -> Self {
         Se {
             r: R::identity(),
             t: R::Point::zeroed(),
         }
     }
+    #[inline]
     fn exp(tau: &R::SeTangent) -> Self {
         let (rho, phi) = Self::split(tau);
         Se {
@@ -205,16 +216,19 @@ impl<R: SeRotation> LieGroup for Se<R> {
             t: R::v_times(&phi, &rho),
         }
     }
+    #[inline]
     fn log(&self) -> R::SeTangent {
         let phi = self.r.log();
         Self::join(&R::v_inv_times(&phi, &self.t), &phi)
     }
+    #[inline]
     fn compose(&self, other: &Self) -> Self {
         Se {
             r: self.r.compose(&other.r),
             t: add(&self.t, &self.r.act(&other.t), R::Scalar::ONE),
         }
     }
+    #[inline]
     fn inverse(&self) -> Self {
         let ri = self.r.inverse();
         Se {
@@ -222,6 +236,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
             t: crate::lie::negated(&ri.act(&self.t)),
         }
     }
+    #[inline]
     fn act(&self, p: &R::Point) -> R::Point {
         add(&self.r.act(p), &self.t, R::Scalar::ONE)
     }
@@ -232,6 +247,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     ///
     /// Where `t_Y − t_X` overflows (translations near the float maximum of
     /// opposite signs), the unfused `X⁻¹ ∘ Y`, whose terms stay finite.
+    #[inline]
     fn between(&self, other: &Self) -> Self {
         let ri = self.r.inverse();
         let d = add(&other.t, &self.t, -R::Scalar::ONE);
@@ -245,6 +261,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     }
     /// `Log(X Y⁻¹)` with `X Y⁻¹ = (R, t_X − R t_Y)`, `R = R_X R_Yᵀ`: one rotation.
     /// Where `t_X − R t_Y` overflows, `Log(X ∘ Y⁻¹)` unfused.
+    #[inline]
     fn minus_left(&self, other: &Self) -> R::SeTangent {
         let r = self.r.compose(&other.r.inverse());
         let rt = r.act(&other.t);
@@ -254,20 +271,26 @@ impl<R: SeRotation> LieGroup for Se<R> {
         }
         Se { r, t }.log()
     }
+    #[inline]
     fn params(&self) -> R::SeParams {
-        let mut p = R::SeParams::zeroed();
-        let o = p.as_mut();
-        o[..R::PARAMS].copy_from_slice(self.r.params().as_ref());
-        o[R::PARAMS..].copy_from_slice(self.t.as_ref());
-        p
+        let (r, t) = (self.r.params(), self.t);
+        R::SeParams::from_fn(|i| {
+            if i < R::PARAMS {
+                r.as_ref()[i]
+            } else {
+                t.as_ref()[i - R::PARAMS]
+            }
+        })
     }
+    #[inline]
     fn from_params_unchecked(p: &R::SeParams) -> Self {
         let s = p.as_ref();
         Se {
-            r: R::from_params_unchecked(&R::Params::copy_from(s)),
-            t: R::Point::copy_from(&s[R::PARAMS..]),
+            r: R::from_params_unchecked(&R::Params::from_fn(|i| s[i])),
+            t: R::Point::from_fn(|i| s[R::PARAMS + i]),
         }
     }
+    #[inline]
     fn from_params(p: &R::SeParams) -> Result<Self, &'static str> {
         let s = p.as_ref();
         if !s.iter().all(|x| x.is_finite()) {
@@ -279,9 +302,11 @@ impl<R: SeRotation> LieGroup for Se<R> {
             t: R::Point::copy_from(&s[R::PARAMS..]),
         })
     }
+    #[inline]
     fn to_matrix(&self) -> R::SeMatrix {
         Self::homogeneous(&self.r.to_matrix(), &self.t, R::Scalar::ONE)
     }
+    #[inline]
     fn from_matrix(m: &R::SeMatrix) -> Result<Self, &'static str> {
         if !m.as_ref().iter().all(|x| x.is_finite()) {
             return Err("has a NaN or infinite entry");
@@ -292,6 +317,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
         check_homogeneous_row(&m.as_ref()[n * (n + 1)..])?;
         Ok(Se { r, t })
     }
+    #[inline]
     fn from_matrix_unchecked(m: &R::SeMatrix) -> Self {
         let (rb, t) = Self::blocks(m);
         Se {
@@ -300,16 +326,19 @@ impl<R: SeRotation> LieGroup for Se<R> {
         }
     }
     /// `[[φ^, ρ], [0, 0]]`.
+    #[inline]
     fn hat(tau: &R::SeTangent) -> R::SeMatrix {
         let (rho, phi) = Self::split(tau);
         Self::homogeneous(&R::hat(&phi), &rho, R::Scalar::ZERO)
     }
+    #[inline]
     fn vee(m: &R::SeMatrix) -> R::SeTangent {
         let (rb, t) = Self::blocks(m);
         Self::join(&t, &R::vee(&rb))
     }
     /// `Ad = [[R, −M(t) Ad_R], [0, Ad_R]]` (Solà et al., App. C, D: SE(3)
     /// `[[R, [t]× R], [0, R]]`, SE(2) `[[R, −[1]× t], [0, 1]]`).
+    #[inline]
     fn adjoint(&self) -> R::SeJacobian {
         let ad_r = self.r.adjoint();
         let m = crate::lie::negated(&R::generator(&self.t));
@@ -318,6 +347,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
         assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
     }
     /// `ad([ρ, φ]) = [[φ^, −M(ρ)], [0, ad(φ)]]`.
+    #[inline]
     fn ad(tau: &R::SeTangent) -> R::SeJacobian {
         let (rho, phi) = Self::split(tau);
         let h = R::hat(&phi);
@@ -329,17 +359,20 @@ impl<R: SeRotation> LieGroup for Se<R> {
     }
     /// `J_r = [[V(φ)ᵀ, Q], [0, J_r(φ)]]` with the rotation group's blocks
     /// (SE(3): `Q = Q(−ρ, −φ)`, Barfoot's block).
+    #[inline]
     fn right_jacobian(tau: &R::SeTangent) -> R::SeJacobian {
         let (rho, phi) = Self::split(tau);
         assemble::<R>(R::jr_blocks(&rho, &phi))
     }
     /// `J_r⁻¹ = [[V(φ)⁻ᵀ, −V⁻ᵀ Q J_r(φ)⁻¹], [0, J_r(φ)⁻¹]]`, the top-right block
     /// in the rotation group's closed form.
+    #[inline]
     fn right_jacobian_inv(tau: &R::SeTangent) -> R::SeJacobian {
         let (rho, phi) = Self::split(tau);
         assemble::<R>(R::jr_inv_blocks(&rho, &phi))
     }
     /// `∂(R p + t)/∂X = [R, ∂(R p)/∂R]`; `∂/∂p = R`.
+    #[inline]
     fn act_jacobians(&self, p: &R::Point) -> (R::SeActJacobian, R::PointJacobian) {
         let (jr, rm) = self.r.act_jacobians(p);
         let (n, d) = (R::POINT_DIM, R::DOF);
@@ -359,7 +392,7 @@ impl<R: SeRotation> Se<R> {
         let mut m = R::SeMatrix::zeroed();
         let o = m.as_mut();
         for i in 0..n {
-            o[i * (n + 1)..i * (n + 1) + n].copy_from_slice(&a.as_ref()[i * n..(i + 1) * n]);
+            copy(&mut o[i * (n + 1)..i * (n + 1) + n], &a.as_ref()[i * n..(i + 1) * n]);
             o[i * (n + 1) + n] = t.as_ref()[i];
         }
         o[(n + 1) * (n + 1) - 1] = corner;

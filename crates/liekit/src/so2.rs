@@ -116,75 +116,94 @@ impl<T: Real> LieGroup for So2<T> {
     const MATRIX_DIM: usize = 2;
     const POINT_DIM: usize = 2;
 
+    #[inline]
     fn identity() -> Self {
         So2 {
             z: [T::ONE, T::ZERO],
         }
     }
+    #[inline]
     fn exp(tau: &[T; 1]) -> Self {
         So2 { z: exp(tau[0]) }
     }
+    #[inline]
     fn log(&self) -> [T; 1] {
         [log(&self.z)]
     }
+    #[inline]
     fn compose(&self, other: &Self) -> Self {
         So2 {
             z: compose(&self.z, &other.z),
         }
     }
+    #[inline]
     fn inverse(&self) -> Self {
         So2 {
             z: [self.z[0], -self.z[1]],
         }
     }
+    #[inline]
     fn act(&self, p: &[T; 2]) -> [T; 2] {
         rotate(&self.z, p)
     }
+    #[inline]
     fn params(&self) -> [T; 2] {
         self.z
     }
+    #[inline]
     fn from_params_unchecked(p: &[T; 2]) -> Self {
         So2 { z: *p }
     }
+    #[inline]
     fn from_params(p: &[T; 2]) -> Result<Self, &'static str> {
         if !(p[0].is_finite() && p[1].is_finite()) {
             return Err("has a NaN or infinite entry");
         }
         normalize(p).map(|z| So2 { z }).ok_or("has zero norm")
     }
+    #[inline]
     fn to_matrix(&self) -> [T; 4] {
         let [c, s] = self.z;
         [c, -s, s, c]
     }
+    #[inline]
     fn from_matrix(m: &[T; 4]) -> Result<Self, &'static str> {
         check_block(m)?;
         Ok(So2 { z: nearest(m) })
     }
+    #[inline]
     fn from_matrix_unchecked(m: &[T; 4]) -> Self {
         So2 { z: nearest(m) }
     }
+    #[inline]
     fn hat(tau: &[T; 1]) -> [T; 4] {
         [T::ZERO, -tau[0], tau[0], T::ZERO]
     }
+    #[inline]
     fn vee(m: &[T; 4]) -> [T; 1] {
         [crate::so3::half_diff(m[2], m[1])]
     }
     /// SO(2) is commutative: `Ad = 1`.
+    #[inline]
     fn adjoint(&self) -> [T; 1] {
         [T::ONE]
     }
     /// `ad = 0`.
+    #[inline]
     fn ad(_tau: &[T; 1]) -> [T; 1] {
         [T::ZERO]
     }
     /// `J_r = 1` (Solà et al., App. A).
+    #[inline]
     fn right_jacobian(_tau: &[T; 1]) -> [T; 1] {
         [T::ONE]
     }
+    #[inline]
     fn right_jacobian_inv(_tau: &[T; 1]) -> [T; 1] {
         [T::ONE]
     }
     /// `∂(R p)/∂θ = R [1]× p` with `[1]× = [[0, −1], [1, 0]]` (Solà et al., App. A); `∂/∂p = R`.
+    #[inline]
     fn act_jacobians(&self, p: &[T; 2]) -> ([T; 2], [T; 4]) {
         (rotate(&self.z, &[-p[1], p[0]]), self.to_matrix())
     }

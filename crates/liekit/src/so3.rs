@@ -339,74 +339,93 @@ impl<T: Real> LieGroup for So3<T> {
     const MATRIX_DIM: usize = 3;
     const POINT_DIM: usize = 3;
 
+    #[inline]
     fn identity() -> Self {
         So3 {
             q: quat::identity(),
         }
     }
+    #[inline]
     fn exp(tau: &[T; 3]) -> Self {
         So3 { q: exp(tau) }
     }
+    #[inline]
     fn log(&self) -> [T; 3] {
         log(&self.q)
     }
+    #[inline]
     fn compose(&self, other: &Self) -> Self {
         So3 {
             q: quat::compose(&self.q, &other.q),
         }
     }
+    #[inline]
     fn inverse(&self) -> Self {
         So3 {
             q: quat::conj(&self.q),
         }
     }
+    #[inline]
     fn act(&self, p: &[T; 3]) -> [T; 3] {
         quat::rotate(&self.q, p)
     }
+    #[inline]
     fn params(&self) -> [T; 4] {
         self.q
     }
+    #[inline]
     fn from_params_unchecked(p: &[T; 4]) -> Self {
         So3 { q: *p }
     }
+    #[inline]
     fn from_params(p: &[T; 4]) -> Result<Self, &'static str> {
         if !p.iter().all(|x| x.is_finite()) {
             return Err("has a NaN or infinite entry");
         }
         quat::normalize(p).map(|q| So3 { q }).ok_or("has zero norm")
     }
+    #[inline]
     fn to_matrix(&self) -> [T; 9] {
         flat(&quat::to_matrix(&self.q))
     }
+    #[inline]
     fn from_matrix(m: &[T; 9]) -> Result<Self, &'static str> {
         Self::from_matrix_checked(&nested(m))
     }
+    #[inline]
     fn from_matrix_unchecked(m: &[T; 9]) -> Self {
         So3 {
             q: quat::from_matrix(&nested(m)),
         }
     }
+    #[inline]
     fn hat(tau: &[T; 3]) -> [T; 9] {
         flat(&hat(tau))
     }
+    #[inline]
     fn vee(m: &[T; 9]) -> [T; 3] {
         vee(&nested(m))
     }
     /// `Ad(R) = R`.
+    #[inline]
     fn adjoint(&self) -> [T; 9] {
         self.to_matrix()
     }
     /// `ad(ω) = [ω]×`.
+    #[inline]
     fn ad(tau: &[T; 3]) -> [T; 9] {
         flat3(&hat(tau))
     }
+    #[inline]
     fn right_jacobian(tau: &[T; 3]) -> [T; 9] {
         flat3(&right_jacobian(tau))
     }
+    #[inline]
     fn right_jacobian_inv(tau: &[T; 3]) -> [T; 9] {
         flat3(&right_jacobian_inv(tau))
     }
     /// `∂(R p)/∂R = −R [p]×` (Solà et al., App. B), `∂(R p)/∂p = R`.
+    #[inline]
     fn act_jacobians(&self, p: &[T; 3]) -> ([T; 9], [T; 9]) {
         let r = self.matrix();
         (flat3(&neg3(&mul3(&r, &hat(p)))), flat3(&r))
