@@ -22,7 +22,10 @@ def as_float_array(x, name: str, dtype=None) -> np.ndarray:
     Dtype rules: float64 and float32 are kept; float16 becomes float32; other
     real dtypes (integers, booleans, long double) become float64; with ``dtype``
     given, that dtype is used. The byte order does not count: big-endian
-    float32 stays float32 (the result is always in native byte order). Complex,
+    float32 stays float32 (the result is always in native byte order). The
+    result is always aligned: an unaligned array (a packed record field,
+    ``np.frombuffer(buf, offset=1)``, an odd ``np.memmap`` offset), which the
+    core refuses, is copied like a non-contiguous one. Complex,
     object and string input raise ``TypeError`` naming ``name``.
     """
     try:
@@ -41,7 +44,10 @@ def as_float_array(x, name: str, dtype=None) -> np.ndarray:
             dt = np.dtype(np.float64)
         else:
             raise TypeError(f"{name} must be real numbers, got an array of dtype {a.dtype}")
-    return np.asarray(a, dtype=_native(dt), order="C")
+    out = np.asarray(a, dtype=_native(dt), order="C")
+    if not out.flags.aligned:  # np.asarray keeps a packed record field or an odd offset
+        out = out.copy()
+    return out
 
 
 def _native(dt: np.dtype) -> np.dtype:
