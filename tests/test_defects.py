@@ -285,6 +285,17 @@ def test_failed_output_allocation_is_a_memory_error():
     assert name == "maxrss_kib" and int(kib) < 400 * 1024  # inputs: 16 MB each
 
 
+def _overcommit_refuses_huge() -> bool:
+    """Whether this kernel refuses a 16 TiB allocation at once (Linux overcommit
+    mode 0 or 2); under mode 1 it would succeed and the kernel fill it."""
+    try:
+        with open("/proc/sys/vm/overcommit_memory") as f:
+            return f.read().strip() in ("0", "2")
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not _overcommit_refuses_huge(), reason="allocations may overcommit")
 def test_huge_output_error_is_catchable_in_process():
     """The same in this process, where the error must be an ``Exception`` (a
     ``PanicException`` is not): 2**20 × 2**20 float32 quaternions are 16 TiB,
