@@ -9,18 +9,25 @@ Only liekit's `plus`, `act` (with Jacobians) and NumPy are used.
 Run: python3 docs/examples/gauss_newton_rotation.py
 """
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import NDArray
 
 from liekit import SO3
 
+Array = NDArray[np.floating[Any]]
 
-def estimate_rotation(a, b, iterations=10, tol=1e-12):
+
+def estimate_rotation(
+    a: Array, b: Array, iterations: int = 10, tol: float = 1e-12
+) -> tuple[SO3, list[float]]:
     """Gauss–Newton estimate of R with b ≈ R a, starting from the identity.
 
     a, b: (N, 3) arrays. Returns (R, history of the cost ½ Σ |r_i|²).
     """
     r_est = SO3.identity()
-    history = []
+    history: list[float] = []
     for _ in range(iterations):
         pred, j_rot, _ = r_est.act(a, jacobians=True)  # (N, 3), (N, 3, 3), (N, 3, 3)
         res = pred - b
@@ -34,7 +41,7 @@ def estimate_rotation(a, b, iterations=10, tol=1e-12):
     return r_est, history
 
 
-def main(seed=0, n=200, noise=1e-3):
+def main(seed: int = 0, n: int = 200, noise: float = 1e-3) -> tuple[SO3, SO3, list[float]]:
     rng = np.random.default_rng(seed)
     r_true = SO3.random(rng=rng)
     a = rng.normal(size=(n, 3))

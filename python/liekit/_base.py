@@ -17,6 +17,9 @@ dtypes) is it converted and the call retried.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any, Literal, SupportsIndex, TypeAlias, TypeVar, cast, overload
+
 import numpy as np
 
 from . import _core
@@ -31,8 +34,30 @@ from ._common import (
     result_dtype,
 )
 
+if TYPE_CHECKING:
+    from types import EllipsisType
 
-def call(fn, name: str, *arrays):
+    from numpy.typing import ArrayLike, DTypeLike, NDArray
+    from typing_extensions import Never, Self
+
+    from ._so2 import SO2
+    from ._so3 import SO3
+
+    #: Float arrays (float32 or float64), what every operation returns.
+    FloatArray: TypeAlias = NDArray[np.floating[Any]]
+    #: A batch shape: an int or a sequence of ints.
+    ShapeLike: TypeAlias = SupportsIndex | Sequence[SupportsIndex]
+    #: What ``rng=`` accepts (see ``_common.make_rng``).
+    RngLike: TypeAlias = np.random.Generator | int | np.integer[Any] | np.random.SeedSequence | None
+    _Key: TypeAlias = SupportsIndex | slice | EllipsisType | None | ArrayLike
+    #: A batch index, as for NumPy arrays (over the batch axes only).
+    IndexLike: TypeAlias = _Key | tuple[_Key, ...]
+    _Side: TypeAlias = Literal["right", "left"]
+
+_T = TypeVar("_T")
+
+
+def call(fn: Callable[..., _T], name: str, *arrays: Any) -> _T:
     """Calls a core kernel, coercing the inputs only if the core refuses them.
 
     The core raises ``TypeError`` for anything but C-contiguous, aligned
@@ -48,7 +73,7 @@ def call(fn, name: str, *arrays):
     return fn(*_coerce(name, arrays))
 
 
-def _coerce(name: str, arrays) -> list[np.ndarray]:
+def _coerce(name: str, arrays: Sequence[Any]) -> list[np.ndarray]:
     arrs = [as_float_array(a, name) for a in arrays]
     dt = result_dtype(*[a.dtype for a in arrs])
     return [a.astype(dt, copy=False) for a in arrs]
@@ -58,7 +83,7 @@ def _coerce(name: str, arrays) -> list[np.ndarray]:
 _ARG_NAMES = {"act": "points", "act_jac": "points", "plus": "tangent vectors"}
 
 
-def _coerced(op: str, gid: int, *arrays, **kwargs):
+def _coerced(op: str, gid: int, *arrays: Any, **kwargs: Any) -> Any:
     """The one generic fallback of the compiled methods of ``_core.Element``:
     ``_core.<op>(gid, *arrays, **kwargs)`` with every array coerced (see
     :func:`call`). Reached only when the kernel refused its inputs."""
@@ -66,12 +91,14 @@ def _coerced(op: str, gid: int, *arrays, **kwargs):
     return getattr(_core, op)(gid, *_coerce(name, arrays), **kwargs)
 
 
+_G = TypeVar("_G", bound=_core.Element)
+
 #: ``wrap(cls, params)``: a ``cls`` holding the frozen ``params`` (which must
 #: satisfy the class invariant).
 wrap = _core.wrap
 
 
-def _rebuild(cls, params):
+def _rebuild(cls: type[_G], params: ArrayLike) -> _G:
     return wrap(cls, freeze(np.array(params, order="C")))
 
 
@@ -110,11 +137,11 @@ class LieGroup(_core.Element):
     point_dim: int
     #: Number of stored parameters per element.
     param_dim: int
-    _identity_params: tuple
+    _identity_params: tuple[float, ...]
     _param_name = "parameters"
     _tangent_name = "tangent vectors"
 
-    def __init_subclass__(cls, group: str | None = None, **kwargs):
+    def __init_subclass__(cls, group: str | None = None, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         if group is not None:
             info = _core.GROUPS[group]
@@ -124,16 +151,16 @@ class LieGroup(_core.Element):
             cls.point_dim = info["point_dim"]
             cls.matrix_dim = info["matrix_dim"]
 
-    def __init__(self, params):
+    def __init__(self, params: ArrayLike) -> None:
         self._q = type(self).from_params(params)._q
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Any, ...]:
         return (_rebuild, (type(self), np.asarray(self._q)))
 
     # ------------------------------------------------------------ constructors
 
     @classmethod
-    def identity(cls, shape=(), dtype=np.float64):
+    def identity(cls, shape: ShapeLike = (), dtype: DTypeLike = np.float64) -> Self:
         """The identity element, repeated over ``shape`` (int or tuple)."""
         shape = normalize_shape(shape)
         p = np.empty(shape + (cls.param_dim,), dtype=check_dtype(dtype))
@@ -141,7 +168,7 @@ class LieGroup(_core.Element):
         return wrap(cls, freeze(p))
 
     @classmethod
-    def from_params(cls, params):
+    def from_params(cls, params: ArrayLike) -> Self:
         """Elements from stored parameters ``(..., param_dim)``; the rotation part
         is normalized (any finite non-zero scale, norms beyond the float maximum
         included); NaN/inf or zero-norm raise, naming the first bad index."""
@@ -152,7 +179,7 @@ class LieGroup(_core.Element):
         return wrap(cls, call(lambda p: _core.from_params(gid, p), cls._param_name, params))
 
     @classmethod
-    def from_matrix(cls, matrix, assume_valid: bool = False):
+    def from_matrix(cls, matrix: ArrayLike, assume_valid: bool = False) -> Self:
         """Elements from ``(..., n, n)`` matrices, validated and projected.
 
         The rotation block must be finite, have ``det > 0`` and
@@ -167,7 +194,7 @@ class LieGroup(_core.Element):
         )
 
     @classmethod
-    def concatenate(cls, elements, axis: int = 0):
+    def concatenate(cls, elements: Iterable[Self], axis: int = 0) -> Self:
         """Joins batches along an existing batch axis (as ``np.concatenate``).
         Mixed float32/float64 batches give float64, the float32 elements
         renormalized after the cast."""
@@ -189,7 +216,7 @@ class LieGroup(_core.Element):
     # ---------------------------------------------------------------- outputs
 
     @property
-    def params(self) -> np.ndarray:
+    def params(self) -> FloatArray:
         """The stored parameters, shape ``shape + (param_dim,)``, read-only."""
         return self._q
 
@@ -209,40 +236,82 @@ class LieGroup(_core.Element):
         return self._q.size // self.param_dim
 
     @property
-    def dtype(self) -> np.dtype:
+    def dtype(self) -> np.dtype[np.floating[Any]]:
         """float64 or float32."""
         return self._q.dtype
 
     # ------------------------------------------------------------- operations
 
-    #: Alias of :meth:`inverse`.
-    inv = _core.Element.inverse
-    #: Alias of :meth:`act`.
-    apply = _core.Element.act
+    if TYPE_CHECKING:
+        # the aliases below, spelled out for type checkers (the compiled
+        # methods' signatures, with ``Self`` bound to the caller's class)
+        @overload
+        def inv(self, jacobians: Literal[False] = False) -> Self: ...
+        @overload
+        def inv(self, jacobians: Literal[True]) -> tuple[Self, FloatArray]: ...
+        @overload
+        def inv(self, jacobians: bool) -> Self | tuple[Self, FloatArray]: ...
+        def inv(self, jacobians: bool = False) -> Self | tuple[Self, FloatArray]:
+            """Alias of :meth:`inverse`."""
+            return self.inverse(jacobians)
 
-    def __mul__(self, other):
-        raise TypeError(
-            f"'*' is not defined for {type(self).__name__}: compose elements with "
-            "'a @ b' (or a.compose(b)); transform points with a.act(points)"
-        )
+        @overload
+        def apply(
+            self,
+            points: ArrayLike,
+            jacobians: Literal[False] = False,
+            out: FloatArray | None = None,
+        ) -> FloatArray: ...
+        @overload
+        def apply(
+            self, points: ArrayLike, jacobians: Literal[True], out: None = None
+        ) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+        @overload
+        def apply(
+            self, points: ArrayLike, jacobians: bool, out: None = None
+        ) -> FloatArray | tuple[FloatArray, FloatArray, FloatArray]: ...
+        def apply(
+            self, points: ArrayLike, jacobians: bool = False, out: FloatArray | None = None
+        ) -> FloatArray | tuple[FloatArray, FloatArray, FloatArray]:
+            """Alias of :meth:`act`."""
+            if jacobians:
+                return self.act(points, True)
+            return self.act(points, False, out)
 
-    __rmul__ = __mul__
+        # '*' is not an operation of the groups: type checkers report it.
+        def __mul__(self, other: Never) -> Never: ...
+        def __rmul__(self, other: Never) -> Never: ...
+    else:
+        #: Alias of :meth:`inverse`.
+        inv = _core.Element.inverse
+        #: Alias of :meth:`act`.
+        apply = _core.Element.act
 
-    def __rmatmul__(self, other):
-        raise TypeError(
-            f"array @ {type(self).__name__}: '@' composes group elements; "
-            "transform points with element.act(points)"
-        )
+        def __mul__(self, other):
+            raise TypeError(
+                f"'*' is not defined for {type(self).__name__}: compose elements with "
+                "'a @ b' (or a.compose(b)); transform points with a.act(points)"
+            )
+
+        __rmul__ = __mul__
+
+        # (hidden from type checkers, which see the compiled ``__rmatmul__``
+        # taking an element of the same class: ``array @ G`` is reported)
+        def __rmatmul__(self, other):
+            raise TypeError(
+                f"array @ {type(self).__name__}: '@' composes group elements; "
+                "transform points with element.act(points)"
+            )
 
     @classmethod
-    def ad(cls, tangent) -> np.ndarray:
+    def ad(cls, tangent: ArrayLike) -> FloatArray:
         """The small adjoint ``ad(τ)`` ``(..., dof, dof)``: ``ad(a) @ b`` is the Lie
         bracket ``[a, b]``. SO3: ``[ω]×``; SE3: ``[[[φ]×, [ρ]×], [0, [φ]×]]``."""
         gid = cls._gid
         return call(lambda v: _core.ad(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def right_jacobian(cls, tangent) -> np.ndarray:
+    def right_jacobian(cls, tangent: ArrayLike) -> FloatArray:
         """The right Jacobian ``J_r(τ)`` ``(..., dof, dof)``:
         ``Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)``. SO3 (Solà et al. eq. 143):
         ``I − (1 − cos θ)/θ² [τ]× + (θ − sin θ)/θ³ [τ]×²``, coefficients exact to
@@ -251,14 +320,14 @@ class LieGroup(_core.Element):
         return call(lambda v: _core.right_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def left_jacobian(cls, tangent) -> np.ndarray:
+    def left_jacobian(cls, tangent: ArrayLike) -> FloatArray:
         """The left Jacobian ``J_l(τ) = J_r(−τ)``:
         ``Exp(τ + δ) ≈ Exp(J_l(τ) δ) ∘ Exp(τ)`` (SE3's ``V`` for SO3)."""
         gid = cls._gid
         return call(lambda v: _core.left_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def right_jacobian_inv(cls, tangent) -> np.ndarray:
+    def right_jacobian_inv(cls, tangent: ArrayLike) -> FloatArray:
         """The inverse right Jacobian ``J_r⁻¹(τ)``: ``Log(Exp(τ) Exp(δ)) ≈ τ + J_r⁻¹ δ``.
         SO3 (eq. 144): ``I + ½[τ]× + (1 − (θ/2)cot(θ/2))/θ² [τ]×²``. Finite for every
         rotation angle θ < 2π (so for every principal log); at θ = 2π, where
@@ -267,12 +336,12 @@ class LieGroup(_core.Element):
         return call(lambda v: _core.right_jacobian_inv(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def left_jacobian_inv(cls, tangent) -> np.ndarray:
+    def left_jacobian_inv(cls, tangent: ArrayLike) -> FloatArray:
         """The inverse left Jacobian ``J_l⁻¹(τ) = J_r⁻¹(−τ)``."""
         gid = cls._gid
         return call(lambda v: _core.left_jacobian_inv(gid, v), "tangent vectors", tangent)
 
-    def isclose(self, other, atol: float | None = None):
+    def isclose(self, other: Self, atol: float | None = None) -> np.bool_ | NDArray[np.bool_]:
         """Whether ``‖Log(self⁻¹ ∘ other)‖ ≤ atol`` for each element.
 
         Default ``atol``: 1e-9 for float64, 1e-4 for float32. For SE(n) the
@@ -283,17 +352,18 @@ class LieGroup(_core.Element):
             both32 = self.dtype == np.float32 and getattr(other, "dtype", None) == np.float32
             atol = 1e-4 if both32 else 1e-9
         d = np.linalg.norm(self.between(other).log(), axis=-1)
-        return d <= atol
+        close: np.bool_ | NDArray[np.bool_] = d <= atol
+        return close
 
     @classmethod
-    def hat(cls, tangent) -> np.ndarray:
+    def hat(cls, tangent: ArrayLike) -> FloatArray:
         """Lie algebra matrices ``(..., n, n)`` of tangent vectors ``(..., dof)``
         (NaN or infinite entries raise, as for every function of tangents)."""
         gid = cls._gid
         return call(lambda v: _core.hat(gid, v), "vectors", tangent)
 
     @classmethod
-    def vee(cls, matrix) -> np.ndarray:
+    def vee(cls, matrix: ArrayLike) -> FloatArray:
         """Tangent vectors ``(..., dof)`` of ``(..., n, n)`` Lie algebra matrices,
         the inverse of :meth:`hat` (for non-algebra input, of its algebra part);
         NaN or infinite entries raise."""
@@ -305,18 +375,19 @@ class LieGroup(_core.Element):
     def __len__(self) -> int:
         if self._q.ndim == 1:
             raise TypeError(f"len() of a single {type(self).__name__} (shape ()) is undefined")
-        return self._q.shape[0]
+        n: int = self._q.shape[0]
+        return n
 
     def __bool__(self) -> bool:
         return True
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Self]:
         if self._q.ndim == 1:
             raise TypeError(f"iteration over a single {type(self).__name__} (shape ())")
         for i in range(self._q.shape[0]):
             yield self[i]
 
-    def __getitem__(self, idx):
+    def __getitem__(self, idx: IndexLike) -> Self:
         if self._q.ndim == 1:
             raise TypeError(f"a single {type(self).__name__} (shape ()) cannot be indexed")
         p = np.ascontiguousarray(self._q[index_with_tail(idx, 1)])
@@ -324,7 +395,7 @@ class LieGroup(_core.Element):
             freeze(p)
         return wrap(type(self), p)
 
-    def __setitem__(self, idx, value) -> None:
+    def __setitem__(self, idx: IndexLike, value: Self) -> None:
         if not isinstance(value, type(self)):
             raise TypeError(
                 f"can only assign {type(self).__name__} values, got {type(value).__name__}"
@@ -337,13 +408,14 @@ class LieGroup(_core.Element):
         p[index_with_tail(idx, 1)] = value.astype(p.dtype)._q
         self._q = freeze(p)
 
-    def reshape(self, *shape):
+    def reshape(self, *shape: ShapeLike) -> Self:
         """The same elements with a new batch shape (``-1`` allowed)."""
         if len(shape) == 1 and not isinstance(shape[0], (int, np.integer)):
-            shape = tuple(shape[0])
-        return wrap(type(self), self._q.reshape(tuple(shape) + (self.param_dim,)))
+            shape = tuple(cast("Sequence[SupportsIndex]", shape[0]))
+        dims = cast("tuple[SupportsIndex, ...]", tuple(shape))
+        return wrap(type(self), self._q.reshape(dims + (self.param_dim,)))
 
-    def astype(self, dtype):
+    def astype(self, dtype: DTypeLike) -> Self:
         """A copy in ``dtype`` (float32 or float64), renormalized after rounding;
         a value that overflows the new dtype raises ``ValueError``."""
         dt = check_dtype(dtype)
@@ -373,10 +445,12 @@ class SEBase(LieGroup):
 
     __slots__ = ()
     #: The rotation group (SO2 or SO3), set by the subclass.
-    _rotation: type
+    _rotation: type[SO2] | type[SO3]
 
     @classmethod
-    def _from_parts(cls, rotation, translation, dtype=None):
+    def _from_parts(
+        cls, rotation: SO2 | SO3, translation: ArrayLike, dtype: DTypeLike | None = None
+    ) -> Self:
         """Elements from a rotation batch (of ``cls._rotation``) and translations
         ``(..., n)``, broadcast together, in ``dtype`` (default: NumPy's
         promotion of both). The rotation is converted with :meth:`astype`
@@ -406,7 +480,7 @@ class SEBase(LieGroup):
         return wrap(cls, freeze(p))
 
     @classmethod
-    def from_rotation_translation(cls, rotation, translation):
+    def from_rotation_translation(cls, rotation: Any, translation: ArrayLike) -> Self:
         """Motions from a rotation batch (of the matching SO(n) class) and
         translations ``(..., n)``, broadcast together: ``p ↦ R p + t``."""
         if not isinstance(rotation, cls._rotation):
@@ -416,22 +490,28 @@ class SEBase(LieGroup):
         return cls._from_parts(rotation, translation)
 
     @classmethod
-    def from_translation(cls, translation):
+    def from_translation(cls, translation: ArrayLike) -> Self:
         """Pure translations ``(..., n)``, in the translations' dtype."""
         t = as_float_array(translation, "translations")
         return cls._from_parts(cls._rotation.identity(dtype=t.dtype), t)
 
-    def rotation(self):
+    def rotation(self) -> SO2 | SO3:
         """The rotation part, of the matching SO(n) class and the same shape."""
         k = self._rotation.param_dim
         return wrap(self._rotation, freeze(np.ascontiguousarray(self._q[..., :k])))
 
-    def translation(self) -> np.ndarray:
+    def translation(self) -> FloatArray:
         """The translation part, shape ``(..., n)``."""
         return self._q[..., self._rotation.param_dim :].copy()
 
     @classmethod
-    def random(cls, shape=(), rng=None, dtype=np.float64, scale: float = 1.0):
+    def random(
+        cls,
+        shape: ShapeLike = (),
+        rng: RngLike = None,
+        dtype: DTypeLike = np.float64,
+        scale: float = 1.0,
+    ) -> Self:
         """Uniform (Haar) rotations with translations drawn ``N(0, scale²)`` per
         axis, in ``dtype``."""
         shape = normalize_shape(shape)

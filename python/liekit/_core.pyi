@@ -8,14 +8,66 @@ dtype; parameter arrays are returned read-only. ``tests/test_package.py``
 checks the table section below against ``OPERATIONS``.
 """
 
-from typing import Any, Literal, overload
+from typing import Any, Literal, TypeVar, overload
 
 import numpy as np
-from numpy.typing import NDArray
-from typing_extensions import Self
+from numpy.typing import ArrayLike, NDArray
+from typing_extensions import Self, disjoint_base
 
+# Float arrays (float32 or float64) returned by every operation, and what the
+# operations accept: anything NumPy reads as an array of real numbers (the
+# compiled methods hand such input to ``liekit._base._coerced``).
 _F = NDArray[np.floating[Any]]
-_Arr = NDArray[np.floating[Any]] | list[Any] | tuple[Any, ...] | float
+_Side = Literal["right", "left"]
+_E = TypeVar("_E", bound=Element)
+
+__all__ = [
+    "so3_magnitude",
+    "so3_canonical",
+    "so3_as_axis_angle",
+    "so3_elemental",
+    "so3_from_axis_angle",
+    "so3_from_euler",
+    "Element",
+    "wrap",
+    "from_params_one",
+    "so3_as_euler",
+    "exp",
+    "log",
+    "inverse",
+    "compose",
+    "between",
+    "minus",
+    "plus",
+    "act",
+    "as_matrix",
+    "from_matrix",
+    "from_params",
+    "hat",
+    "vee",
+    "adjoint",
+    "ad",
+    "right_jacobian",
+    "right_jacobian_inv",
+    "left_jacobian",
+    "left_jacobian_inv",
+    "exp_jac",
+    "log_jac",
+    "inverse_jac",
+    "compose_jac",
+    "between_jac",
+    "minus_jac",
+    "plus_jac",
+    "act_jac",
+    "GROUPS",
+    "OPERATIONS",
+    "jacobian_coefficients",
+    "set_num_threads",
+    "get_num_threads",
+    "PAR_MIN",
+    "ORTHO_TOL",
+    "DETACH_MIN",
+]
 
 ORTHO_TOL: float
 DETACH_MIN: int
@@ -23,22 +75,32 @@ PAR_MIN: int
 GROUPS: dict[str, dict[str, int]]
 OPERATIONS: list[tuple[str, str]]
 
+@disjoint_base
 class Element:
     """Compiled base of the group classes: holds the parameters (``_q``) and
-    runs every operation (one element inline, batches through the kernels)."""
+    runs every operation (one element inline, batches through the kernels).
+
+    Every method returns the caller's class (``Self``): ``SO3.exp(v)`` is an
+    ``SO3``, ``a @ b`` of two ``SE3`` an ``SE3``. ``jacobians=True`` returns
+    the value followed by its Jacobians (one per input element or vector)."""
 
     _q: _F
-    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
+    def __new__(cls, *_args: Any, **_kwargs: Any) -> Self: ...
     @overload
     @classmethod
-    def exp(cls, tangent: _Arr, jacobians: Literal[False] = False) -> Self: ...
+    def exp(cls, tangent: ArrayLike, jacobians: Literal[False] = False) -> Self: ...
     @overload
     @classmethod
-    def exp(cls, tangent: _Arr, jacobians: Literal[True]) -> tuple[Self, _F]: ...
+    def exp(cls, tangent: ArrayLike, jacobians: Literal[True]) -> tuple[Self, _F]: ...
+    @overload
+    @classmethod
+    def exp(cls, tangent: ArrayLike, jacobians: bool) -> Self | tuple[Self, _F]: ...
     @overload
     def log(self, jacobians: Literal[False] = False, out: _F | None = None) -> _F: ...
     @overload
     def log(self, jacobians: Literal[True], out: None = None) -> tuple[_F, _F]: ...
+    @overload
+    def log(self, jacobians: bool, out: None = None) -> _F | tuple[_F, _F]: ...
     def as_matrix(self, out: _F | None = None) -> _F: ...
     def adjoint(self) -> _F: ...
     @overload
@@ -46,45 +108,66 @@ class Element:
     @overload
     def inverse(self, jacobians: Literal[True]) -> tuple[Self, _F]: ...
     @overload
+    def inverse(self, jacobians: bool) -> Self | tuple[Self, _F]: ...
+    @overload
     def compose(self, other: Self, jacobians: Literal[False] = False) -> Self: ...
     @overload
     def compose(self, other: Self, jacobians: Literal[True]) -> tuple[Self, _F, _F]: ...
+    @overload
+    def compose(self, other: Self, jacobians: bool) -> Self | tuple[Self, _F, _F]: ...
     @overload
     def between(self, other: Self, jacobians: Literal[False] = False) -> Self: ...
     @overload
     def between(self, other: Self, jacobians: Literal[True]) -> tuple[Self, _F, _F]: ...
     @overload
+    def between(self, other: Self, jacobians: bool) -> Self | tuple[Self, _F, _F]: ...
+    @overload
     def minus(
-        self,
-        other: Self,
-        side: Literal["right", "left"] = "right",
-        jacobians: Literal[False] = False,
+        self, other: Self, side: _Side = "right", jacobians: Literal[False] = False
     ) -> _F: ...
     @overload
+    def minus(self, other: Self, side: _Side, jacobians: Literal[True]) -> tuple[_F, _F, _F]: ...
+    @overload
     def minus(
-        self, other: Self, side: Literal["right", "left"] = "right", *, jacobians: Literal[True]
+        self, other: Self, side: _Side = "right", *, jacobians: Literal[True]
     ) -> tuple[_F, _F, _F]: ...
     @overload
+    def minus(
+        self, other: Self, side: _Side = "right", jacobians: bool = False
+    ) -> _F | tuple[_F, _F, _F]: ...
+    @overload
     def plus(
-        self,
-        tangent: _Arr,
-        side: Literal["right", "left"] = "right",
-        jacobians: Literal[False] = False,
+        self, tangent: ArrayLike, side: _Side = "right", jacobians: Literal[False] = False
     ) -> Self: ...
     @overload
     def plus(
-        self, tangent: _Arr, side: Literal["right", "left"] = "right", *, jacobians: Literal[True]
+        self, tangent: ArrayLike, side: _Side, jacobians: Literal[True]
     ) -> tuple[Self, _F, _F]: ...
     @overload
-    def act(self, points: _Arr, jacobians: Literal[False] = False, out: _F | None = None) -> _F: ...
+    def plus(
+        self, tangent: ArrayLike, side: _Side = "right", *, jacobians: Literal[True]
+    ) -> tuple[Self, _F, _F]: ...
+    @overload
+    def plus(
+        self, tangent: ArrayLike, side: _Side = "right", jacobians: bool = False
+    ) -> Self | tuple[Self, _F, _F]: ...
     @overload
     def act(
-        self, points: _Arr, jacobians: Literal[True], out: None = None
+        self, points: ArrayLike, jacobians: Literal[False] = False, out: _F | None = None
+    ) -> _F: ...
+    @overload
+    def act(
+        self, points: ArrayLike, jacobians: Literal[True], out: None = None
     ) -> tuple[_F, _F, _F]: ...
-    def __matmul__(self, other: Self) -> Self: ...
+    @overload
+    def act(
+        self, points: ArrayLike, jacobians: bool, out: None = None
+    ) -> _F | tuple[_F, _F, _F]: ...
+    def __matmul__(self, value: Self, /) -> Self: ...
+    def __rmatmul__(self, value: Self, /) -> Self: ...
 
-def wrap(cls: type[Any], q: _F) -> Any: ...
-def from_params_one(cls: type[Any], x: object) -> Any: ...
+def wrap(cls: type[_E], q: _F) -> _E: ...
+def from_params_one(cls: type[_E], x: object) -> _E | None: ...
 def set_num_threads(n: int) -> None: ...
 def get_num_threads() -> int: ...
 def jacobian_coefficients(theta: _F) -> _F: ...

@@ -5,6 +5,8 @@ Formulas live in ``crates/liekit/src/se2.rs`` (on ``so2.rs``).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from . import _core
@@ -15,6 +17,12 @@ from ._common import (
     result_dtype,
 )
 from ._so2 import SO2
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from typing_extensions import Self
+
+    from ._base import FloatArray
 
 __all__ = ["SE2"]
 
@@ -42,8 +50,14 @@ class SE2(SEBase, group="SE2"):
     _rotation = SO2
     _identity_params = (1.0, 0.0, 0.0, 0.0)
 
+    if TYPE_CHECKING:  # SEBase's methods, with the rotation type of SE(2)
+
+        @classmethod
+        def from_rotation_translation(cls, rotation: SO2, translation: ArrayLike) -> Self: ...
+        def rotation(self) -> SO2: ...
+
     @classmethod
-    def from_xy_theta(cls, x, y, theta) -> SE2:
+    def from_xy_theta(cls, x: ArrayLike, y: ArrayLike, theta: ArrayLike) -> Self:
         """Motions from ``x``, ``y`` and the angle ``theta`` (radians), broadcast."""
         x, y, theta = (as_float_array(a, n) for a, n in ((x, "x"), (y, "y"), (theta, "theta")))
         dt = result_dtype(x.dtype, y.dtype, theta.dtype)
@@ -63,7 +77,7 @@ class SE2(SEBase, group="SE2"):
                 check_finite(a, n, 0)
             raise e
 
-    def as_xy_theta(self) -> np.ndarray:
+    def as_xy_theta(self) -> FloatArray:
         """``[x, y, θ]`` per element, shape ``(..., 3)``, θ in ``(−π, π]``."""
         out = np.empty(self.shape + (3,), dtype=self.dtype)
         out[..., :2] = self._q[..., 2:]

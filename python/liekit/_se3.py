@@ -5,8 +5,14 @@ Formulas live in ``crates/liekit/src/se3.rs`` (on ``so3.rs``).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ._base import SEBase
 from ._so3 import SO3
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from typing_extensions import Self
 
 __all__ = ["SE3"]
 
@@ -37,3 +43,9 @@ class SE3(SEBase, group="SE3"):
     __slots__ = ()
     _rotation = SO3
     _identity_params = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+
+    if TYPE_CHECKING:  # SEBase's methods, with the rotation type of SE(3)
+
+        @classmethod
+        def from_rotation_translation(cls, rotation: SO3, translation: ArrayLike) -> Self: ...
+        def rotation(self) -> SO3: ...

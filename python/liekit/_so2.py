@@ -5,11 +5,19 @@ Formulas live in ``crates/liekit/src/so2.rs``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, cast
+
 import numpy as np
 
 from . import _core
 from ._base import LieGroup, call, wrap
 from ._common import as_float_array, check_dtype, make_rng, normalize_shape
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, DTypeLike
+    from typing_extensions import Self
+
+    from ._base import FloatArray, RngLike, ShapeLike
 
 __all__ = ["SO2"]
 
@@ -37,17 +45,18 @@ class SO2(LieGroup, group="SO2"):
     _identity_params = (1.0, 0.0)
 
     @classmethod
-    def from_angle(cls, theta, degrees: bool = False) -> SO2:
+    def from_angle(cls, theta: ArrayLike, degrees: bool = False) -> Self:
         """Rotations by ``theta`` (any shape ``(...)``; radians unless ``degrees``)."""
         theta = as_float_array(theta, "angles")
         if degrees:
             theta = np.deg2rad(theta)
         try:
-            return wrap(cls, call(lambda v: _core.exp(cls._gid, v), "angles", theta[..., None]))
+            tangent = cast("FloatArray", theta)[..., None]
+            return wrap(cls, call(lambda v: _core.exp(cls._gid, v), "angles", tangent))
         except ValueError as e:  # the kernel names its input "tangent vector"
             raise ValueError(str(e).replace("tangent vector", "angle", 1)) from None
 
-    def as_angle(self, degrees: bool = False):
+    def as_angle(self, degrees: bool = False) -> np.floating[Any] | FloatArray:
         """Angles in ``(−π, π]``, shape ``(...)`` (a NumPy scalar for one element)."""
         a = _core.log(self._gid, self._q)[..., 0]
         if degrees:
@@ -55,7 +64,9 @@ class SO2(LieGroup, group="SO2"):
         return a[()] if a.ndim == 0 else a
 
     @classmethod
-    def random(cls, shape=(), rng=None, dtype=np.float64) -> SO2:
+    def random(
+        cls, shape: ShapeLike = (), rng: RngLike = None, dtype: DTypeLike = np.float64
+    ) -> Self:
         """Rotations with angles uniform in ``[−π, π)`` (the Haar measure)."""
         shape = normalize_shape(shape)
         dt = check_dtype(dtype)

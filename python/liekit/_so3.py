@@ -8,6 +8,7 @@ for the conventions and derivations.
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import numpy as np
 
@@ -22,10 +23,16 @@ from ._common import (
     scalar_or_array,
 )
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, DTypeLike, NDArray
+    from typing_extensions import Self
+
+    from ._base import FloatArray, RngLike, ShapeLike
+
 __all__ = ["SO3", "GimbalLockWarning"]
 
 
-def _from_quat(q):
+def _from_quat(q: Any) -> FloatArray:
     return _core.from_params(SO3._gid, q)
 
 
@@ -38,7 +45,7 @@ class GimbalLockWarning(UserWarning):
     and ``return_gimbal_lock`` was not requested."""
 
 
-def _check_seq(seq) -> None:
+def _check_seq(seq: object) -> None:
     if not isinstance(seq, str):
         raise TypeError(f"seq must be a string such as 'xyz' or 'ZYX', got {type(seq).__name__}")
 
@@ -110,13 +117,13 @@ class SO3(LieGroup, group="SO3"):
     _tangent_name = "rotation vectors"
     _repr_field = "quat"
 
-    def __init__(self, quat, scalar_first: bool = False):
+    def __init__(self, quat: ArrayLike, scalar_first: bool = False) -> None:
         self._q = type(self).from_quat(quat, scalar_first=scalar_first)._q
 
     # ------------------------------------------------------------ constructors
 
     @classmethod
-    def from_quat(cls, quat, scalar_first: bool = False) -> SO3:
+    def from_quat(cls, quat: ArrayLike, scalar_first: bool = False) -> Self:
         """Rotations from quaternions of any non-zero finite norm.
 
         ``q / ‖q‖`` (Hamilton convention); the norm is computed with rescaling,
@@ -151,7 +158,7 @@ class SO3(LieGroup, group="SO3"):
         return wrap(cls, q)
 
     @classmethod
-    def from_matrix(cls, matrix, assume_valid: bool = False) -> SO3:
+    def from_matrix(cls, matrix: ArrayLike, assume_valid: bool = False) -> Self:
         """Rotations from 3×3 rotation matrices.
 
         The quaternion is the dominant eigenvector of Bar-Itzhack's symmetric
@@ -182,7 +189,7 @@ class SO3(LieGroup, group="SO3"):
         )
 
     @classmethod
-    def from_rotvec(cls, rotvec, degrees: bool = False) -> SO3:
+    def from_rotvec(cls, rotvec: ArrayLike, degrees: bool = False) -> Self:
         """Rotations from rotation vectors ``ω = θ u`` (the exponential map).
 
         ``Exp(ω) = I + sin θ [u]× + (1 − cos θ) [u]×²`` (Rodrigues; the tutorial
@@ -205,7 +212,7 @@ class SO3(LieGroup, group="SO3"):
         return cls.exp(rotvec)
 
     @classmethod
-    def from_axis_angle(cls, axis, angle, degrees: bool = False) -> SO3:
+    def from_axis_angle(cls, axis: ArrayLike, angle: ArrayLike, degrees: bool = False) -> Self:
         """Rotations by ``angle`` about ``axis``.
 
         Parameters
@@ -236,7 +243,7 @@ class SO3(LieGroup, group="SO3"):
         return wrap(cls, q)
 
     @classmethod
-    def from_euler(cls, seq: str, angles, degrees: bool = False) -> SO3:
+    def from_euler(cls, seq: str, angles: ArrayLike, degrees: bool = False) -> Self:
         """Rotations from Euler angles, scipy's conventions.
 
         ``seq`` is one to three axis letters: lowercase = extrinsic (fixed
@@ -304,7 +311,7 @@ class SO3(LieGroup, group="SO3"):
         return wrap(cls, q)
 
     @classmethod
-    def _from_short_euler(cls, seq: str, angles, degrees: bool) -> SO3:
+    def _from_short_euler(cls, seq: str, angles: ArrayLike, degrees: bool) -> Self:
         """:meth:`from_euler` for 1 or 2 axes (other lengths raise): the
         sequence is completed with the remaining axes and zero angles, which
         the 3-axis kernel turns into exact identity factors (cos 0 = 1,
@@ -331,32 +338,34 @@ class SO3(LieGroup, group="SO3"):
         return wrap(cls, _core.so3_from_euler(full, padded))
 
     @classmethod
-    def _elemental(cls, axis: int, angle, degrees: bool) -> SO3:
+    def _elemental(cls, axis: int, angle: ArrayLike, degrees: bool) -> Self:
         if degrees:
             angle = np.deg2rad(as_float_array(angle, "angles"))
         return wrap(cls, call(lambda a: _core.so3_elemental(axis, a), "angles", angle))
 
     @classmethod
-    def rx(cls, angle, degrees: bool = False) -> SO3:
+    def rx(cls, angle: ArrayLike, degrees: bool = False) -> Self:
         """Rotations about x (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
         eq. 1): ``[[1, 0, 0], [0, c, −s], [0, s, c]]``. ``angle`` of any shape gives
         a batch of that shape."""
         return cls._elemental(0, angle, degrees)
 
     @classmethod
-    def ry(cls, angle, degrees: bool = False) -> SO3:
+    def ry(cls, angle: ArrayLike, degrees: bool = False) -> Self:
         """Rotations about y (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
         eq. 2): ``[[c, 0, s], [0, 1, 0], [−s, 0, c]]``."""
         return cls._elemental(1, angle, degrees)
 
     @classmethod
-    def rz(cls, angle, degrees: bool = False) -> SO3:
+    def rz(cls, angle: ArrayLike, degrees: bool = False) -> Self:
         """Rotations about z (the tutorial '3D rotation and Lie group' (MathematicalRobotics),
         eq. 3): ``[[c, −s, 0], [s, c, 0], [0, 0, 1]]``."""
         return cls._elemental(2, angle, degrees)
 
     @classmethod
-    def random(cls, shape=(), rng=None, dtype=np.float64) -> SO3:
+    def random(
+        cls, shape: ShapeLike = (), rng: RngLike = None, dtype: DTypeLike = np.float64
+    ) -> Self:
         """Rotations drawn uniformly (Haar measure) on SO(3).
 
         A quaternion of four independent standard normals, normalized, is
@@ -377,7 +386,9 @@ class SO3(LieGroup, group="SO3"):
 
     # ---------------------------------------------------------------- outputs
 
-    def as_quat(self, canonical: bool = False, scalar_first: bool = False, out=None) -> np.ndarray:
+    def as_quat(
+        self, canonical: bool = False, scalar_first: bool = False, out: FloatArray | None = None
+    ) -> FloatArray:
         """Unit quaternions, shape ``(..., 4)``.
 
         Parameters
@@ -408,7 +419,7 @@ class SO3(LieGroup, group="SO3"):
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
-    def as_rotvec(self, degrees: bool = False, out=None) -> np.ndarray:
+    def as_rotvec(self, degrees: bool = False, out: FloatArray | None = None) -> FloatArray:
         """Rotation vectors ``(..., 3)``; the same as :meth:`log` (radians), or
         degrees with ``degrees=True``; ``out`` as in :meth:`log`.
 
@@ -422,7 +433,9 @@ class SO3(LieGroup, group="SO3"):
         v = _core.log(self._gid, self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
 
-    def as_axis_angle(self, degrees: bool = False):
+    def as_axis_angle(
+        self, degrees: bool = False
+    ) -> tuple[FloatArray, np.floating[Any] | FloatArray]:
         """Unit axes ``(..., 3)`` and angles ``(...)`` in ``[0, π]``.
 
         ``u = sign(w) v/‖v‖``, ``θ = 2 atan2(‖v‖, |w|)``. The identity has no
@@ -434,7 +447,46 @@ class SO3(LieGroup, group="SO3"):
             angle = np.rad2deg(angle)
         return out[..., :3], scalar_or_array(angle)
 
-    def as_euler(self, seq: str, degrees: bool = False, return_gimbal_lock: bool = False, out=None):
+    @overload
+    def as_euler(
+        self,
+        seq: str,
+        degrees: bool = False,
+        return_gimbal_lock: Literal[False] = False,
+        out: FloatArray | None = None,
+    ) -> FloatArray: ...
+    @overload
+    def as_euler(
+        self,
+        seq: str,
+        degrees: bool,
+        return_gimbal_lock: Literal[True],
+        out: FloatArray | None = None,
+    ) -> tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+    @overload
+    def as_euler(
+        self,
+        seq: str,
+        degrees: bool = False,
+        *,
+        return_gimbal_lock: Literal[True],
+        out: FloatArray | None = None,
+    ) -> tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+    @overload
+    def as_euler(
+        self,
+        seq: str,
+        degrees: bool = False,
+        return_gimbal_lock: bool = False,
+        out: FloatArray | None = None,
+    ) -> FloatArray | tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+    def as_euler(
+        self,
+        seq: str,
+        degrees: bool = False,
+        return_gimbal_lock: bool = False,
+        out: FloatArray | None = None,
+    ) -> FloatArray | tuple[FloatArray, np.bool_ | NDArray[np.bool_]]:
         """Euler angles ``(..., 3)`` in sequence order (scipy's conventions).
 
         Ranges: first and third angle in ``[−π, π]``; the middle one in
@@ -477,9 +529,10 @@ class SO3(LieGroup, group="SO3"):
             )
         return angles
 
-    def magnitude(self, out=None):
+    def magnitude(self, out: FloatArray | None = None) -> np.floating[Any] | FloatArray:
         """Rotation angles in ``[0, π]``, shape ``(...)`` (a NumPy scalar for one
         rotation): ``θ = 2 atan2(‖v‖, |w|)``; ``out``: an optional array to fill."""
         if out is not None:
             return _core.so3_magnitude(self._q, out)
-        return scalar_or_array(_core.so3_magnitude(self._q))
+        angles: np.floating[Any] | FloatArray = scalar_or_array(_core.so3_magnitude(self._q))
+        return angles
