@@ -38,3 +38,9 @@ def test_gauss_newton_rotation_matches_the_closed_form_least_squares(capsys):
         assert (r_true.inverse() @ r_est).magnitude() < 1e-3
         assert history[-1] < 1e-3 * history[0]
     assert "angle between estimate and truth" in capsys.readouterr().out
+
+
+def test_typed_usage_runs(capsys):
+    """The typical typed code (type-checked by tests/test_typing.py) also runs."""
+    load("typed_usage").main()
+    assert "rotation vector" in capsys.readouterr().out
