@@ -1,4 +1,4 @@
-"""The typed surface: the stubs match the compiled module (``mypy.stubtest``),
+"""The typed surface: the stubs match the runtime (``mypy.stubtest``),
 and typical correct code type-checks under ``mypy --strict`` with the precise
 types (``SE3.from_matrix(M)`` is an ``SE3``, ``a @ b`` of ``SO3`` an ``SO3``,
 ``jacobians=True`` the documented tuples, arrays float arrays).
@@ -47,9 +47,18 @@ def mypy_strict(run, *files):
     return run("mypy", "--strict", "--cache-dir", run.cache_dir, *map(str, files))
 
 
-def test_stubs_match_the_compiled_module(run):
-    r = run("mypy.stubtest", "liekit._core")
+#: The modules stubtest compares with the runtime: the compiled module with
+#: its stub, and the group modules with what type checkers see of them (the
+#: ``if TYPE_CHECKING:`` declarations: the ``inv``/``apply`` aliases, SE(n)'s
+#: rotation types). Not ``liekit`` as a whole, which would include the CLI.
+STUBTEST_MODULES = ["liekit._core", "liekit._base", "liekit._so3", "liekit._so2"]
+STUBTEST_MODULES += ["liekit._se2", "liekit._se3"]
+
+
+def test_stubs_match_the_runtime(run):
+    r = run("mypy.stubtest", *STUBTEST_MODULES)
     assert r.returncode == 0, r.stdout + r.stderr
+    assert "Success: no issues found in 6 modules" in r.stdout, r.stdout
 
 
 def test_docs_examples_and_inferred_types_pass_mypy_strict(run):

@@ -47,6 +47,12 @@ assert_type(x.between(x), SE2)
 assert_type(z.plus([0.1]), SO2)
 assert_type(r[0], SO3)
 assert_type(T[1:], SE3)
+assert_type(r[[0, 2]], SO3)
+assert_type(r[np.array([True, False, True])], SO3)
+assert_type(r[..., 0], SO3)
+r[0] = s
+r[1:] = s
+r[0] = T  # type: ignore[assignment]
 assert_type(r.reshape(3, 1), SO3)
 assert_type(r.astype(np.float32), SO3)
 assert_type(SO3.concatenate([r, r]), SO3)

@@ -66,6 +66,9 @@ def motions() -> SE3:
     z: SE3 = x @ y
     first: SE3 = z[0]
     tail: SE3 = z[1:]
+    picked: SE3 = z[[0, 2]]
+    masked: SE3 = z[np.array([True, False, True, True])]
+    assert picked.shape == (2,) and masked.shape == (3,)
     flat: SE3 = z.reshape(2, 2).reshape(-1)
     joined: SE3 = SE3.concatenate([first.reshape(1), tail, flat])
     r: SO3 = z.rotation()

@@ -44,14 +44,24 @@ if TYPE_CHECKING:
     from ._so3 import SO3
 
     #: Float arrays (float32 or float64), what every operation returns.
-    FloatArray: TypeAlias = NDArray[np.floating[Any]]
+    _FloatArray: TypeAlias = NDArray[np.floating[Any]]
     #: A batch shape: an int or a sequence of ints.
-    ShapeLike: TypeAlias = SupportsIndex | Sequence[SupportsIndex]
+    _ShapeLike: TypeAlias = SupportsIndex | Sequence[SupportsIndex]
     #: What ``rng=`` accepts (see ``_common.make_rng``).
-    RngLike: TypeAlias = np.random.Generator | int | np.integer[Any] | np.random.SeedSequence | None
-    _Key: TypeAlias = SupportsIndex | slice | EllipsisType | None | ArrayLike
+    _RngLike: TypeAlias = (
+        np.random.Generator | int | np.integer[Any] | np.random.SeedSequence | None
+    )
+    _Key: TypeAlias = (
+        SupportsIndex
+        | slice
+        | EllipsisType
+        | None
+        | NDArray[np.integer[Any] | np.bool_]
+        | Sequence[int]
+        | Sequence[bool]
+    )
     #: A batch index, as for NumPy arrays (over the batch axes only).
-    IndexLike: TypeAlias = _Key | tuple[_Key, ...]
+    _IndexLike: TypeAlias = _Key | tuple[_Key, ...]
     _Side: TypeAlias = Literal["right", "left"]
 
 _T = TypeVar("_T")
@@ -160,7 +170,7 @@ class LieGroup(_core.Element):
     # ------------------------------------------------------------ constructors
 
     @classmethod
-    def identity(cls, shape: ShapeLike = (), dtype: DTypeLike = np.float64) -> Self:
+    def identity(cls, shape: _ShapeLike = (), dtype: DTypeLike = np.float64) -> Self:
         """The identity element, repeated over ``shape`` (int or tuple)."""
         shape = normalize_shape(shape)
         p = np.empty(shape + (cls.param_dim,), dtype=check_dtype(dtype))
@@ -216,7 +226,7 @@ class LieGroup(_core.Element):
     # ---------------------------------------------------------------- outputs
 
     @property
-    def params(self) -> FloatArray:
+    def params(self) -> _FloatArray:
         """The stored parameters, shape ``shape + (param_dim,)``, read-only."""
         return self._q
 
@@ -248,10 +258,10 @@ class LieGroup(_core.Element):
         @overload
         def inv(self, jacobians: Literal[False] = False) -> Self: ...
         @overload
-        def inv(self, jacobians: Literal[True]) -> tuple[Self, FloatArray]: ...
+        def inv(self, jacobians: Literal[True]) -> tuple[Self, _FloatArray]: ...
         @overload
-        def inv(self, jacobians: bool) -> Self | tuple[Self, FloatArray]: ...
-        def inv(self, jacobians: bool = False) -> Self | tuple[Self, FloatArray]:
+        def inv(self, jacobians: bool) -> Self | tuple[Self, _FloatArray]: ...
+        def inv(self, jacobians: bool = False) -> Self | tuple[Self, _FloatArray]:
             """Alias of :meth:`inverse`."""
             return self.inverse(jacobians)
 
@@ -260,19 +270,19 @@ class LieGroup(_core.Element):
             self,
             points: ArrayLike,
             jacobians: Literal[False] = False,
-            out: FloatArray | None = None,
-        ) -> FloatArray: ...
+            out: _FloatArray | None = None,
+        ) -> _FloatArray: ...
         @overload
         def apply(
             self, points: ArrayLike, jacobians: Literal[True], out: None = None
-        ) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+        ) -> tuple[_FloatArray, _FloatArray, _FloatArray]: ...
         @overload
         def apply(
             self, points: ArrayLike, jacobians: bool, out: None = None
-        ) -> FloatArray | tuple[FloatArray, FloatArray, FloatArray]: ...
+        ) -> _FloatArray | tuple[_FloatArray, _FloatArray, _FloatArray]: ...
         def apply(
-            self, points: ArrayLike, jacobians: bool = False, out: FloatArray | None = None
-        ) -> FloatArray | tuple[FloatArray, FloatArray, FloatArray]:
+            self, points: ArrayLike, jacobians: bool = False, out: _FloatArray | None = None
+        ) -> _FloatArray | tuple[_FloatArray, _FloatArray, _FloatArray]:
             """Alias of :meth:`act`."""
             if jacobians:
                 return self.act(points, True)
@@ -304,14 +314,14 @@ class LieGroup(_core.Element):
             )
 
     @classmethod
-    def ad(cls, tangent: ArrayLike) -> FloatArray:
+    def ad(cls, tangent: ArrayLike) -> _FloatArray:
         """The small adjoint ``ad(τ)`` ``(..., dof, dof)``: ``ad(a) @ b`` is the Lie
         bracket ``[a, b]``. SO3: ``[ω]×``; SE3: ``[[[φ]×, [ρ]×], [0, [φ]×]]``."""
         gid = cls._gid
         return call(lambda v: _core.ad(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def right_jacobian(cls, tangent: ArrayLike) -> FloatArray:
+    def right_jacobian(cls, tangent: ArrayLike) -> _FloatArray:
         """The right Jacobian ``J_r(τ)`` ``(..., dof, dof)``:
         ``Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)``. SO3 (Solà et al. eq. 143):
         ``I − (1 − cos θ)/θ² [τ]× + (θ − sin θ)/θ³ [τ]×²``, coefficients exact to
@@ -320,14 +330,14 @@ class LieGroup(_core.Element):
         return call(lambda v: _core.right_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def left_jacobian(cls, tangent: ArrayLike) -> FloatArray:
+    def left_jacobian(cls, tangent: ArrayLike) -> _FloatArray:
         """The left Jacobian ``J_l(τ) = J_r(−τ)``:
         ``Exp(τ + δ) ≈ Exp(J_l(τ) δ) ∘ Exp(τ)`` (SE3's ``V`` for SO3)."""
         gid = cls._gid
         return call(lambda v: _core.left_jacobian(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def right_jacobian_inv(cls, tangent: ArrayLike) -> FloatArray:
+    def right_jacobian_inv(cls, tangent: ArrayLike) -> _FloatArray:
         """The inverse right Jacobian ``J_r⁻¹(τ)``: ``Log(Exp(τ) Exp(δ)) ≈ τ + J_r⁻¹ δ``.
         SO3 (eq. 144): ``I + ½[τ]× + (1 − (θ/2)cot(θ/2))/θ² [τ]×²``. Finite for every
         rotation angle θ < 2π (so for every principal log); at θ = 2π, where
@@ -336,7 +346,7 @@ class LieGroup(_core.Element):
         return call(lambda v: _core.right_jacobian_inv(gid, v), "tangent vectors", tangent)
 
     @classmethod
-    def left_jacobian_inv(cls, tangent: ArrayLike) -> FloatArray:
+    def left_jacobian_inv(cls, tangent: ArrayLike) -> _FloatArray:
         """The inverse left Jacobian ``J_l⁻¹(τ) = J_r⁻¹(−τ)``."""
         gid = cls._gid
         return call(lambda v: _core.left_jacobian_inv(gid, v), "tangent vectors", tangent)
@@ -356,14 +366,14 @@ class LieGroup(_core.Element):
         return close
 
     @classmethod
-    def hat(cls, tangent: ArrayLike) -> FloatArray:
+    def hat(cls, tangent: ArrayLike) -> _FloatArray:
         """Lie algebra matrices ``(..., n, n)`` of tangent vectors ``(..., dof)``
         (NaN or infinite entries raise, as for every function of tangents)."""
         gid = cls._gid
         return call(lambda v: _core.hat(gid, v), "vectors", tangent)
 
     @classmethod
-    def vee(cls, matrix: ArrayLike) -> FloatArray:
+    def vee(cls, matrix: ArrayLike) -> _FloatArray:
         """Tangent vectors ``(..., dof)`` of ``(..., n, n)`` Lie algebra matrices,
         the inverse of :meth:`hat` (for non-algebra input, of its algebra part);
         NaN or infinite entries raise."""
@@ -387,7 +397,7 @@ class LieGroup(_core.Element):
         for i in range(self._q.shape[0]):
             yield self[i]
 
-    def __getitem__(self, idx: IndexLike) -> Self:
+    def __getitem__(self, idx: _IndexLike) -> Self:
         if self._q.ndim == 1:
             raise TypeError(f"a single {type(self).__name__} (shape ()) cannot be indexed")
         p = np.ascontiguousarray(self._q[index_with_tail(idx, 1)])
@@ -395,7 +405,7 @@ class LieGroup(_core.Element):
             freeze(p)
         return wrap(type(self), p)
 
-    def __setitem__(self, idx: IndexLike, value: Self) -> None:
+    def __setitem__(self, idx: _IndexLike, value: Self) -> None:
         if not isinstance(value, type(self)):
             raise TypeError(
                 f"can only assign {type(self).__name__} values, got {type(value).__name__}"
@@ -408,7 +418,7 @@ class LieGroup(_core.Element):
         p[index_with_tail(idx, 1)] = value.astype(p.dtype)._q
         self._q = freeze(p)
 
-    def reshape(self, *shape: ShapeLike) -> Self:
+    def reshape(self, *shape: _ShapeLike) -> Self:
         """The same elements with a new batch shape (``-1`` allowed)."""
         if len(shape) == 1 and not isinstance(shape[0], (int, np.integer)):
             shape = tuple(cast("Sequence[SupportsIndex]", shape[0]))
@@ -479,6 +489,7 @@ class SEBase(LieGroup):
         p[..., k:] = t
         return wrap(cls, freeze(p))
 
+    # ``rotation: Any`` here; SE2 and SE3 declare their SO(n) class for type checkers
     @classmethod
     def from_rotation_translation(cls, rotation: Any, translation: ArrayLike) -> Self:
         """Motions from a rotation batch (of the matching SO(n) class) and
@@ -500,15 +511,15 @@ class SEBase(LieGroup):
         k = self._rotation.param_dim
         return wrap(self._rotation, freeze(np.ascontiguousarray(self._q[..., :k])))
 
-    def translation(self) -> FloatArray:
+    def translation(self) -> _FloatArray:
         """The translation part, shape ``(..., n)``."""
         return self._q[..., self._rotation.param_dim :].copy()
 
     @classmethod
     def random(
         cls,
-        shape: ShapeLike = (),
-        rng: RngLike = None,
+        shape: _ShapeLike = (),
+        rng: _RngLike = None,
         dtype: DTypeLike = np.float64,
         scale: float = 1.0,
     ) -> Self:

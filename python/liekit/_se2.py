@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
     from typing_extensions import Self
 
-    from ._base import FloatArray
+    from ._base import _FloatArray
 
 __all__ = ["SE2"]
 
@@ -77,7 +77,7 @@ class SE2(SEBase, group="SE2"):
                 check_finite(a, n, 0)
             raise e
 
-    def as_xy_theta(self) -> FloatArray:
+    def as_xy_theta(self) -> _FloatArray:
         """``[x, y, θ]`` per element, shape ``(..., 3)``, θ in ``(−π, π]``."""
         out = np.empty(self.shape + (3,), dtype=self.dtype)
         out[..., :2] = self._q[..., 2:]

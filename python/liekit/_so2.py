@@ -17,7 +17,7 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike, DTypeLike
     from typing_extensions import Self
 
-    from ._base import FloatArray, RngLike, ShapeLike
+    from ._base import _FloatArray, _RngLike, _ShapeLike
 
 __all__ = ["SO2"]
 
@@ -51,12 +51,12 @@ class SO2(LieGroup, group="SO2"):
         if degrees:
             theta = np.deg2rad(theta)
         try:
-            tangent = cast("FloatArray", theta)[..., None]
+            tangent = cast("_FloatArray", theta)[..., None]
             return wrap(cls, call(lambda v: _core.exp(cls._gid, v), "angles", tangent))
         except ValueError as e:  # the kernel names its input "tangent vector"
             raise ValueError(str(e).replace("tangent vector", "angle", 1)) from None
 
-    def as_angle(self, degrees: bool = False) -> np.floating[Any] | FloatArray:
+    def as_angle(self, degrees: bool = False) -> np.floating[Any] | _FloatArray:
         """Angles in ``(−π, π]``, shape ``(...)`` (a NumPy scalar for one element)."""
         a = _core.log(self._gid, self._q)[..., 0]
         if degrees:
@@ -65,7 +65,7 @@ class SO2(LieGroup, group="SO2"):
 
     @classmethod
     def random(
-        cls, shape: ShapeLike = (), rng: RngLike = None, dtype: DTypeLike = np.float64
+        cls, shape: _ShapeLike = (), rng: _RngLike = None, dtype: DTypeLike = np.float64
     ) -> Self:
         """Rotations with angles uniform in ``[−π, π)`` (the Haar measure)."""
         shape = normalize_shape(shape)

@@ -27,12 +27,12 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike, DTypeLike, NDArray
     from typing_extensions import Self
 
-    from ._base import FloatArray, RngLike, ShapeLike
+    from ._base import _FloatArray, _RngLike, _ShapeLike
 
 __all__ = ["SO3", "GimbalLockWarning"]
 
 
-def _from_quat(q: Any) -> FloatArray:
+def _from_quat(q: Any) -> _FloatArray:
     return _core.from_params(SO3._gid, q)
 
 
@@ -364,7 +364,7 @@ class SO3(LieGroup, group="SO3"):
 
     @classmethod
     def random(
-        cls, shape: ShapeLike = (), rng: RngLike = None, dtype: DTypeLike = np.float64
+        cls, shape: _ShapeLike = (), rng: _RngLike = None, dtype: DTypeLike = np.float64
     ) -> Self:
         """Rotations drawn uniformly (Haar measure) on SO(3).
 
@@ -387,8 +387,8 @@ class SO3(LieGroup, group="SO3"):
     # ---------------------------------------------------------------- outputs
 
     def as_quat(
-        self, canonical: bool = False, scalar_first: bool = False, out: FloatArray | None = None
-    ) -> FloatArray:
+        self, canonical: bool = False, scalar_first: bool = False, out: _FloatArray | None = None
+    ) -> _FloatArray:
         """Unit quaternions, shape ``(..., 4)``.
 
         Parameters
@@ -419,7 +419,7 @@ class SO3(LieGroup, group="SO3"):
         q = _core.so3_canonical(self._q) if canonical else self._q.copy()
         return q[..., _SCALAR_FIRST] if scalar_first else q
 
-    def as_rotvec(self, degrees: bool = False, out: FloatArray | None = None) -> FloatArray:
+    def as_rotvec(self, degrees: bool = False, out: _FloatArray | None = None) -> _FloatArray:
         """Rotation vectors ``(..., 3)``; the same as :meth:`log` (radians), or
         degrees with ``degrees=True``; ``out`` as in :meth:`log`.
 
@@ -435,7 +435,7 @@ class SO3(LieGroup, group="SO3"):
 
     def as_axis_angle(
         self, degrees: bool = False
-    ) -> tuple[FloatArray, np.floating[Any] | FloatArray]:
+    ) -> tuple[_FloatArray, np.floating[Any] | _FloatArray]:
         """Unit axes ``(..., 3)`` and angles ``(...)`` in ``[0, π]``.
 
         ``u = sign(w) v/‖v‖``, ``θ = 2 atan2(‖v‖, |w|)``. The identity has no
@@ -453,16 +453,16 @@ class SO3(LieGroup, group="SO3"):
         seq: str,
         degrees: bool = False,
         return_gimbal_lock: Literal[False] = False,
-        out: FloatArray | None = None,
-    ) -> FloatArray: ...
+        out: _FloatArray | None = None,
+    ) -> _FloatArray: ...
     @overload
     def as_euler(
         self,
         seq: str,
         degrees: bool,
         return_gimbal_lock: Literal[True],
-        out: FloatArray | None = None,
-    ) -> tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+        out: _FloatArray | None = None,
+    ) -> tuple[_FloatArray, np.bool_ | NDArray[np.bool_]]: ...
     @overload
     def as_euler(
         self,
@@ -470,23 +470,23 @@ class SO3(LieGroup, group="SO3"):
         degrees: bool = False,
         *,
         return_gimbal_lock: Literal[True],
-        out: FloatArray | None = None,
-    ) -> tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+        out: _FloatArray | None = None,
+    ) -> tuple[_FloatArray, np.bool_ | NDArray[np.bool_]]: ...
     @overload
     def as_euler(
         self,
         seq: str,
         degrees: bool = False,
         return_gimbal_lock: bool = False,
-        out: FloatArray | None = None,
-    ) -> FloatArray | tuple[FloatArray, np.bool_ | NDArray[np.bool_]]: ...
+        out: _FloatArray | None = None,
+    ) -> _FloatArray | tuple[_FloatArray, np.bool_ | NDArray[np.bool_]]: ...
     def as_euler(
         self,
         seq: str,
         degrees: bool = False,
         return_gimbal_lock: bool = False,
-        out: FloatArray | None = None,
-    ) -> FloatArray | tuple[FloatArray, np.bool_ | NDArray[np.bool_]]:
+        out: _FloatArray | None = None,
+    ) -> _FloatArray | tuple[_FloatArray, np.bool_ | NDArray[np.bool_]]:
         """Euler angles ``(..., 3)`` in sequence order (scipy's conventions).
 
         Ranges: first and third angle in ``[−π, π]``; the middle one in
@@ -529,10 +529,10 @@ class SO3(LieGroup, group="SO3"):
             )
         return angles
 
-    def magnitude(self, out: FloatArray | None = None) -> np.floating[Any] | FloatArray:
+    def magnitude(self, out: _FloatArray | None = None) -> np.floating[Any] | _FloatArray:
         """Rotation angles in ``[0, π]``, shape ``(...)`` (a NumPy scalar for one
         rotation): ``θ = 2 atan2(‖v‖, |w|)``; ``out``: an optional array to fill."""
         if out is not None:
             return _core.so3_magnitude(self._q, out)
-        angles: np.floating[Any] | FloatArray = scalar_or_array(_core.so3_magnitude(self._q))
+        angles: np.floating[Any] | _FloatArray = scalar_or_array(_core.so3_magnitude(self._q))
         return angles
