@@ -72,7 +72,9 @@ print(json.dumps(out))
 
 
 def run(pydir: str, group: str, n: int) -> dict:
-    env = dict(os.environ, PYTHONPATH=pydir, LIEKIT_NUM_THREADS=os.environ.get("LIEKIT_NUM_THREADS", "2"))
+    env = dict(
+        os.environ, PYTHONPATH=pydir, LIEKIT_NUM_THREADS=os.environ.get("LIEKIT_NUM_THREADS", "2")
+    )
     r = subprocess.run(
         [sys.executable, "-c", CHILD, group, str(n), json.dumps(CASES)],
         env=env,

@@ -98,7 +98,21 @@ def _coerced(op: str, gid: int, *arrays: Any, **kwargs: Any) -> Any:
     ``_core.<op>(gid, *arrays, **kwargs)`` with every array coerced (see
     :func:`call`). Reached only when the kernel refused its inputs."""
     name = _ARG_NAMES.get(op.removesuffix("_jac"), "tangent vectors")
-    return getattr(_core, op)(gid, *_coerce(name, arrays), **kwargs)
+    arrs = _coerce(name, arrays)
+    # parameter arrays promoted to another dtype are renormalized (a float32
+    # quaternion has norm 1 ± 6e-8, not 1 to float64 rounding)
+    for i in _PARAM_ARGS.get(op, ()):
+        if arrays[i] is not None and np.asarray(arrays[i]).dtype != arrs[i].dtype:
+            arrs[i] = _core.from_params(gid, arrs[i])
+    return getattr(_core, op)(gid, *arrs, **kwargs)
+
+
+#: The positions of the parameter arrays among an operation's arrays, read
+#: from the operation table's signatures (`x`, `a`, `b` name parameters).
+_PARAM_ARGS = {
+    name: tuple(i for i, arg in enumerate(sig.split(", ")[1:]) if arg in ("x", "a", "b"))
+    for name, sig in _core.OPERATIONS
+}
 
 
 _G = TypeVar("_G", bound=_core.Element)
@@ -433,6 +447,7 @@ class LieGroup(_core.Element):
             return self
         with np.errstate(over="ignore"):
             p = self._q.astype(dt)
+        check_finite(p, f"parameter (overflows {dt.name} when cast)", 1)
         return wrap(type(self), _core.from_params(self._gid, p))
 
     _repr_field = "params"

@@ -68,14 +68,12 @@ class SE2(SEBase, group="SE2"):
                 f"shapes {x.shape}, {y.shape} and {theta.shape} of x, y and theta "
                 "do not broadcast together"
             ) from None
-        try:
-            z = SO2.from_angle(theta.astype(dt)).params
-            p = np.concatenate([z, np.stack([x, y], axis=-1).astype(dt)], axis=-1)
-            return cls.from_params(p)
-        except ValueError as e:  # name the argument that is not finite
-            for a, n in ((x, "x"), (y, "y"), (theta, "theta")):
-                check_finite(a, n, 0)
-            raise e
+        # name the argument that is not finite (before any kernel raises)
+        for a, n in ((x, "x"), (y, "y"), (theta, "theta")):
+            check_finite(a, n, 0)
+        z = SO2.from_angle(theta.astype(dt)).params
+        p = np.concatenate([z, np.stack([x, y], axis=-1).astype(dt)], axis=-1)
+        return cls.from_params(p)
 
     def as_xy_theta(self) -> _FloatArray:
         """``[x, y, θ]`` per element, shape ``(..., 3)``, θ in ``(−π, π]``."""

@@ -50,11 +50,13 @@ class SO2(LieGroup, group="SO2"):
         theta = as_float_array(theta, "angles")
         if degrees:
             theta = np.deg2rad(theta)
+        tangent = cast("_FloatArray", theta)[..., None]
         try:
-            tangent = cast("_FloatArray", theta)[..., None]
             return wrap(cls, call(lambda v: _core.exp(cls._gid, v), "angles", tangent))
         except ValueError as e:  # the kernel names its input "tangent vector"
-            raise ValueError(str(e).replace("tangent vector", "angle", 1)) from None
+            err = ValueError(str(e).replace("tangent vector", "angle", 1))
+        # raised outside the handler: not chained to the kernel's error
+        raise err
 
     def as_angle(self, degrees: bool = False) -> np.floating[Any] | _FloatArray:
         """Angles in ``(−π, π]``, shape ``(...)`` (a NumPy scalar for one element)."""

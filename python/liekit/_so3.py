@@ -151,11 +151,7 @@ class SO3(LieGroup, group="SO3"):
             if quat.ndim == 0 or quat.shape[-1] != 4:
                 raise ValueError(f"quaternions must have shape (..., 4), got {quat.shape}")
             quat = quat[..., _SCALAR_LAST]
-        try:
-            q = _from_quat(quat)
-        except TypeError:
-            q = call(_from_quat, "quaternions", quat)
-        return wrap(cls, q)
+        return wrap(cls, call(_from_quat, "quaternions", quat))
 
     @classmethod
     def from_matrix(cls, matrix: ArrayLike, assume_valid: bool = False) -> Self:

@@ -496,7 +496,7 @@ impl Element {
             if arraylike {
                 let n = slf.get_type().name()?;
                 return Err(PyTypeError::new_err(format!(
-                    "{n} @ array: `@` composes group elements; transform points with .act(points)"
+                    "{n} @ array: '@' composes group elements; transform points with element.act(points)"
                 )));
             }
             return Ok(py.NotImplemented().into_bound(py));

@@ -86,8 +86,15 @@ pub fn rotate<T: Real>(q: &Quat<T>, p: &[T; 3]) -> [T; 3] {
 fn rotate_rescaled<T: Real>(q: &Quat<T>, p: &[T; 3]) -> [T; 3] {
     let m = p[0].abs().max(p[1].abs()).max(p[2].abs());
     let r = rotation_matrix_for_act(q);
-    if !m.is_finite() || m == T::ZERO || p.iter().any(|x| x.is_nan()) {
+    if p.iter().any(|x| x.is_nan()) || m == T::ZERO {
         return mat_vec(&r, p);
+    }
+    if !m.is_finite() {
+        // an infinite component (an overflowed translation): zero entries of
+        // the matrix contribute exactly zero, not ∞ · 0 = NaN
+        return core::array::from_fn(|i| {
+            (0..3).fold(T::ZERO, |acc, j| acc + crate::real::mul0(r[i][j], p[j]))
+        });
     }
     let s = m.pow2_floor();
     let y = mat_vec(&r, &[p[0] / s, p[1] / s, p[2] / s]);

@@ -199,6 +199,20 @@ macro_rules! impl_real {
 impl_real!(f32, 0x7f80_0000);
 impl_real!(f64, 0x7ff0_0000_0000_0000);
 
+/// `a b`, but exactly `0` when either factor is zero, also against an
+/// infinite other factor (where `0 · ∞` is NaN). For the cold paths that carry
+/// an overflowed, infinite value through a linear map: its exact zero entries
+/// contribute nothing, so the result is `±∞` where the exact one overflows and
+/// never NaN.
+#[inline(always)]
+pub fn mul0<T: Real>(a: T, b: T) -> T {
+    if a == T::ZERO || b == T::ZERO {
+        T::ZERO
+    } else {
+        a * b
+    }
+}
+
 /// Euclidean norm of a slice of length 3 or 4, safe from overflow and underflow.
 ///
 /// Squares are summed directly when every component lies in

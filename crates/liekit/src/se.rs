@@ -180,7 +180,10 @@ impl<R: SeRotation> Se<R> {
         let mut r = R::Matrix::zeroed();
         let mut t = R::Point::zeroed();
         for i in 0..n {
-            copy(&mut r.as_mut()[i * n..(i + 1) * n], &m[i * (n + 1)..i * (n + 1) + n]);
+            copy(
+                &mut r.as_mut()[i * n..(i + 1) * n],
+                &m[i * (n + 1)..i * (n + 1) + n],
+            );
             t.as_mut()[i] = m[i * (n + 1) + n];
         }
         (r, t)
@@ -260,16 +263,30 @@ impl<R: SeRotation> LieGroup for Se<R> {
         }
     }
     /// `Log(X Y⁻¹)` with `X Y⁻¹ = (R, t_X − R t_Y)`, `R = R_X R_Yᵀ`: one rotation.
-    /// Where `t_X − R t_Y` overflows, `Log(X ∘ Y⁻¹)` unfused.
+    /// Where `t_X − R t_Y` overflows, the same at half the translations
+    /// (`Log` is linear in the translation: `ρ = V⁻¹ t`), `ρ` doubled: `±∞`
+    /// only where the exact `ρ` overflows.
     #[inline]
     fn minus_left(&self, other: &Self) -> R::SeTangent {
         let r = self.r.compose(&other.r.inverse());
         let rt = r.act(&other.t);
         let t = add(&self.t, &rt, -R::Scalar::ONE);
         if !t.as_ref().iter().all(|x| x.is_finite()) {
-            return self.compose(&other.inverse()).log();
+            let (x, y) = (self.halved(), other.halved());
+            return Self::doubled_rho(x.minus_left(&y));
         }
         Se { r, t }.log()
+    }
+    /// `Log(Y⁻¹ X)`; where `t_X − t_Y` overflows, the same at half the
+    /// translations, `ρ` doubled (as [`minus_left`](LieGroup::minus_left)).
+    #[inline]
+    fn minus_right(&self, other: &Self) -> R::SeTangent {
+        let d = add(&self.t, &other.t, -R::Scalar::ONE);
+        if !d.as_ref().iter().all(|x| x.is_finite()) {
+            let (x, y) = (self.halved(), other.halved());
+            return Self::doubled_rho(x.minus_right(&y));
+        }
+        other.between(self).log()
     }
     #[inline]
     fn params(&self) -> R::SeParams {
@@ -342,7 +359,12 @@ impl<R: SeRotation> LieGroup for Se<R> {
     fn adjoint(&self) -> R::SeJacobian {
         let ad_r = self.r.adjoint();
         let m = crate::lie::negated(&R::generator(&self.t));
-        let top = rect_mul::<R>(&m, &ad_r);
+        let top = if self.t.as_ref().iter().all(|x| x.is_finite()) {
+            rect_mul::<R>(&m, &ad_r, |a, b| a * b)
+        } else {
+            // an overflowed translation: zero factors contribute zero
+            rect_mul::<R>(&m, &ad_r, crate::real::mul0)
+        };
         let rm = self.r.to_matrix();
         assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
     }
@@ -385,6 +407,23 @@ impl<R: SeRotation> LieGroup for Se<R> {
 }
 
 impl<R: SeRotation> Se<R> {
+    /// The same rotation with half the translation (exact: a power of two).
+    #[inline(always)]
+    fn halved(&self) -> Self {
+        let mut t = self.t;
+        for x in t.as_mut() {
+            *x *= R::Scalar::HALF;
+        }
+        Se { r: self.r, t }
+    }
+    /// `τ` with its translation part `ρ` doubled.
+    #[inline(always)]
+    fn doubled_rho(mut tau: R::SeTangent) -> R::SeTangent {
+        for x in &mut tau.as_mut()[..R::POINT_DIM] {
+            *x *= R::Scalar::TWO;
+        }
+        tau
+    }
     /// `[[a, t], [0, …, corner]]` for an `n × n` block `a`.
     #[inline(always)]
     fn homogeneous(a: &R::Matrix, t: &R::Point, corner: R::Scalar) -> R::SeMatrix {
@@ -392,7 +431,10 @@ impl<R: SeRotation> Se<R> {
         let mut m = R::SeMatrix::zeroed();
         let o = m.as_mut();
         for i in 0..n {
-            copy(&mut o[i * (n + 1)..i * (n + 1) + n], &a.as_ref()[i * n..(i + 1) * n]);
+            copy(
+                &mut o[i * (n + 1)..i * (n + 1) + n],
+                &a.as_ref()[i * n..(i + 1) * n],
+            );
             o[i * (n + 1) + n] = t.as_ref()[i];
         }
         o[(n + 1) * (n + 1) - 1] = corner;
@@ -402,15 +444,19 @@ impl<R: SeRotation> Se<R> {
 
 /// `m a` for `m` `n × dof` and `a` `dof × dof` (each entry a left-to-right sum).
 #[inline(always)]
-fn rect_mul<R: SeRotation>(m: &R::ActJacobian, a: &R::Jacobian) -> R::ActJacobian {
+fn rect_mul<R: SeRotation>(
+    m: &R::ActJacobian,
+    a: &R::Jacobian,
+    mul: impl Fn(R::Scalar, R::Scalar) -> R::Scalar,
+) -> R::ActJacobian {
     let (n, d) = (R::POINT_DIM, R::DOF);
     let (m, a) = (m.as_ref(), a.as_ref());
     let mut c = R::ActJacobian::zeroed();
     for i in 0..n {
         for j in 0..d {
-            let mut s = m[i * d] * a[j];
+            let mut s = mul(m[i * d], a[j]);
             for k in 1..d {
-                s += m[i * d + k] * a[k * d + j];
+                s += mul(m[i * d + k], a[k * d + j]);
             }
             c.as_mut()[i * d + j] = s;
         }

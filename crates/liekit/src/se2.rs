@@ -55,6 +55,14 @@ impl<T: Real> SeRotation for So2<T> {
         let alpha = series::half_cot_half(th);
         let beta = th * T::HALF;
         let [x, y] = *t;
+        if !(x.is_finite() && y.is_finite()) {
+            // an overflowed translation: zero coefficients contribute zero
+            use crate::real::mul0;
+            return [
+                mul0(alpha, x) + mul0(beta, y),
+                mul0(-beta, x) + mul0(alpha, y),
+            ];
+        }
         [alpha * x + beta * y, -beta * x + alpha * y]
     }
     /// `([[A, B], [−B, A]], b, 1)` with `V = [[A, −B], [B, A]]` and

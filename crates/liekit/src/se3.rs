@@ -97,6 +97,9 @@ fn v_times_large<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
 /// where its exact value does.
 #[inline(always)]
 pub fn v_inv_times<T: Real>(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
+    if !max_abs3(t).is_finite() {
+        return v_inv_times_infinite(phi, t);
+    }
     let (t, s) = descale(t);
     let theta = norm(phi);
     let d = series::inv_left_jacobian_coeff(theta);
@@ -112,6 +115,26 @@ pub fn v_inv_times<T: Real>(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
     } else {
         [y[0] * s, y[1] * s, y[2] * s]
     }
+}
+
+/// [`v_inv_times`] of a translation with an infinite component (an
+/// overflowed one): the same terms with zero factors contributing exactly
+/// zero, so the result is `±∞` or finite, never NaN (for a finite `φ`).
+#[cold]
+fn v_inv_times_infinite<T: Real>(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
+    use crate::real::mul0;
+    let theta = norm(phi);
+    let d = series::inv_left_jacobian_coeff(theta);
+    let cross0 = |a: &[T; 3], b: &[T; 3]| {
+        [
+            mul0(a[1], b[2]) - mul0(a[2], b[1]),
+            mul0(a[2], b[0]) - mul0(a[0], b[2]),
+            mul0(a[0], b[1]) - mul0(a[1], b[0]),
+        ]
+    };
+    let u = cross0(phi, t);
+    let w = cross0(phi, &u);
+    core::array::from_fn(|i| t[i] - mul0(T::HALF, u[i]) + mul0(d, w[i]))
 }
 
 /// Barfoot's `Q(ρ, φ)` block of SE(3)'s left Jacobian ("State Estimation for

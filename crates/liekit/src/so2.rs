@@ -42,7 +42,22 @@ pub fn compose<T: Real>(a: &[T; 2], b: &[T; 2]) -> [T; 2] {
 /// Rotates a 2D point.
 #[inline(always)]
 pub fn rotate<T: Real>(z: &[T; 2], p: &[T; 2]) -> [T; 2] {
-    [z[0] * p[0] - z[1] * p[1], z[1] * p[0] + z[0] * p[1]]
+    let y = [z[0] * p[0] - z[1] * p[1], z[1] * p[0] + z[0] * p[1]];
+    if y[0].is_nan() || y[1].is_nan() {
+        return rotate_infinite(z, p);
+    }
+    y
+}
+
+/// [`rotate`] of a point with an infinite component (an overflowed
+/// translation): zero factors contribute exactly zero, not `∞ · 0 = NaN`.
+#[cold]
+fn rotate_infinite<T: Real>(z: &[T; 2], p: &[T; 2]) -> [T; 2] {
+    use crate::real::mul0;
+    [
+        mul0(z[0], p[0]) - mul0(z[1], p[1]),
+        mul0(z[1], p[0]) + mul0(z[0], p[1]),
+    ]
 }
 
 /// `[c, s]` scaled to unit modulus (rescaled norm); `None` if zero or not finite.
