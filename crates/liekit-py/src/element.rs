@@ -429,6 +429,15 @@ fn from_params_of<G: LieGroup>(p: &[f64], f32: bool) -> Option<One> {
         .map(|e| pad(e.params().as_ref(), f32))
 }
 
+/// The shared read-only identity Jacobian of group `gid` (see
+/// `ops::identity_jacobian`).
+fn eye_of<'py, G: LieGroup>(py: Python<'py>, gid: u8) -> PyResult<Bound<'py, PyAny>>
+where
+    G::Scalar: crate::Float,
+{
+    crate::ops::identity_jacobian::<G::Scalar>(py, gid, G::DOF, &[])
+}
+
 fn tangent_of<G: LieGroup>(v: &[f64]) -> G::Tangent {
     arr::<G::Scalar, G::Tangent>(v)
 }
@@ -588,7 +597,8 @@ impl Element {
                         } else {
                             let (y, jx, jt) = if left { x.plus_left_jac(&tau) } else { x.plus_right_jac(&tau) };
                             let d = G::DOF;
-                            tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jac_array(py, d, d, jx.as_ref())?, jac_array(py, d, d, jt.as_ref())?])
+                            let jx = if left { eye_of::<G>(py, g)? } else { jac_array(py, d, d, jx.as_ref())? };
+                            tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jx, jac_array(py, d, d, jt.as_ref())?])
                         }
                     }, else unreachable!());
                 }
@@ -834,9 +844,9 @@ impl Element {
                     let z = if between { x.between(&y) } else { x.compose(&y) };
                     new_inline(&t, g, pad(z.params().as_ref(), f32))
                 } else {
-                    let (z, ja, jb) = if between { x.between_jac(&y) } else { x.compose_jac(&y) };
+                    let (z, ja, _) = if between { x.between_jac(&y) } else { x.compose_jac(&y) };
                     let d = G::DOF;
-                    tuple_of(py, vec![new_inline(&t, g, pad(z.params().as_ref(), f32))?, jac_array(py, d, d, ja.as_ref())?, jac_array(py, d, d, jb.as_ref())?])
+                    tuple_of(py, vec![new_inline(&t, g, pad(z.params().as_ref(), f32))?, jac_array(py, d, d, ja.as_ref())?, eye_of::<G>(py, g)?])
                 }
             }, else unreachable!());
         }

@@ -159,13 +159,84 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     Ok(out)
 }
 
-/// Fresh outputs of `batch + tails[k]` each, and their slices.
+/// Fresh outputs of shape `batch + tails[k]` each: C-contiguous views into
+/// one allocation, one after the other (with `own_first`, the first output,
+/// an element's parameters, in an allocation of its own, so the element owns
+/// its memory).
+///
+/// One allocation rather than one per output: glibc's malloc serves a freed
+/// chunk's size from the heap next time, but a set of separate large outputs
+/// (a value and two Jacobians) freed together can exceed its trim threshold,
+/// so the heap was returned to the system and every call paid fresh page
+/// faults: `compose(jacobians=True)` of 4000 SO3 elements took 29 ns per
+/// element, 9 ns with one allocation.
 fn outs<'py, T: Float>(
     py: Python<'py>,
     batch: &[usize],
     tails: &[&[usize]],
+    own_first: bool,
 ) -> PyResult<Vec<Bound<'py, PyArrayDyn<T>>>> {
-    tails.iter().map(|t| new_out::<T>(py, batch, t)).collect()
+    if own_first {
+        let mut v = vec![new_out::<T>(py, batch, tails[0])?];
+        v.extend(outs::<T>(py, batch, &tails[1..], false)?);
+        return Ok(v);
+    }
+    let n: usize = batch.iter().product();
+    let sizes: Vec<usize> = tails
+        .iter()
+        .map(|t| n * t.iter().product::<usize>())
+        .collect();
+    let total = sizes.iter().try_fold(0usize, |a, &b| a.checked_add(b));
+    let total =
+        total.ok_or_else(|| PyValueError::new_err("the result is too large to allocate"))?;
+    let base = new_out::<T>(py, &[total], &[])?;
+    let mut views = Vec::with_capacity(tails.len());
+    let mut offset = 0;
+    for (t, &size) in tails.iter().zip(&sizes) {
+        let mut shape = batch.to_vec();
+        shape.extend_from_slice(t);
+        // SAFETY: `offset + size <= total` elements of the fresh base array.
+        views.push(unsafe { view_of(py, &base, offset, &shape) });
+        offset += size;
+    }
+    Ok(views)
+}
+
+/// A C-contiguous view of `shape` into `base` starting at element `offset`,
+/// keeping `base` alive.
+///
+/// # Safety
+/// `offset + prod(shape)` must not exceed `base`'s length.
+unsafe fn view_of<'py, T: Float>(
+    py: Python<'py>,
+    base: &Bound<'py, PyArrayDyn<T>>,
+    offset: usize,
+    shape: &[usize],
+) -> Bound<'py, PyArrayDyn<T>> {
+    use numpy::npyffi::{self, PY_ARRAY_API};
+    use numpy::{PyArrayDescrMethods, PyArrayMethods};
+    let mut dims: Vec<npyffi::npy_intp> = shape.iter().map(|&d| d as npyffi::npy_intp).collect();
+    let data = unsafe { (base.data() as *mut T).add(offset) };
+    let descr = numpy::dtype::<T>(py).into_dtype_ptr();
+    let ptr = unsafe {
+        PY_ARRAY_API.PyArray_NewFromDescr(
+            py,
+            npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type),
+            descr,
+            dims.len() as std::os::raw::c_int,
+            dims.as_mut_ptr(),
+            std::ptr::null_mut(),
+            data as *mut std::os::raw::c_void,
+            npyffi::NPY_ARRAY_WRITEABLE,
+            std::ptr::null_mut(),
+        )
+    };
+    let b = base.clone().into_any().into_ptr();
+    // SAFETY: `ptr` is a fresh array; SetBaseObject steals the reference `b`.
+    unsafe {
+        PY_ARRAY_API.PyArray_SetBaseObject(py, ptr as *mut npyffi::PyArrayObject, b);
+        Bound::from_owned_ptr(py, ptr).cast_into_unchecked()
+    }
 }
 
 /// The outputs as a tuple, the first frozen when `freeze_first` (parameters).
@@ -202,7 +273,7 @@ fn un_multi<'py, T: Float, A: Array<T>, P: Multi<T>>(
     if let Some(what) = finite {
         crate::check_finite(what, &inp, A::LEN)?;
     }
-    let arrs = outs::<T>(py, inp.batch, tails)?;
+    let arrs = outs::<T>(py, inp.batch, tails, freeze_first)?;
     let slices: Vec<&mut [T]> = arrs.iter().map(|a| out_slice(a)).collect();
     let data = inp.data();
     run(py, inp.len(), || {
@@ -227,7 +298,7 @@ fn bin_multi<'py, T: Float, A: Array<T>, B: Array<T>, P: Multi<T>>(
         crate::check_finite(what, &y, B::LEN)?;
     }
     let shape = crate::broadcast(x.batch, y.batch)?;
-    let arrs = outs::<T>(py, &shape, tails)?;
+    let arrs = outs::<T>(py, &shape, tails, freeze_first)?;
     let slices: Vec<&mut [T]> = arrs.iter().map(|a| out_slice(a)).collect();
     let (a, b) = (x.data(), y.data());
     let (sa, sb) = (x.batch, y.batch);
@@ -236,6 +307,89 @@ fn bin_multi<'py, T: Float, A: Array<T>, B: Array<T>, P: Multi<T>>(
         batch::zip_multi::<T, T, A, B, P, true>(a, sa, b, sb, slices, &shape, f)
     });
     tuple(py, arrs, freeze_first)
+}
+
+/// The read-only `d × d` identity of each group and dtype, made once
+/// (index `2 · gid + (1 for float32)`).
+static EYES: [pyo3::sync::PyOnceLock<Py<PyAny>>; 2 * N_GROUPS as usize] =
+    [const { pyo3::sync::PyOnceLock::new() }; 2 * N_GROUPS as usize];
+
+/// The identity Jacobian of every element of a batch of shape `batch`: a
+/// read-only view with zero strides over the batch axes of one shared `d × d`
+/// identity (as `np.broadcast_to(np.eye(d), batch + (d, d))`): it costs no
+/// memory and no time per element. `np.array(J)` is a writeable copy.
+pub(crate) fn identity_jacobian<'py, T: Float>(
+    py: Python<'py>,
+    gid: u8,
+    d: usize,
+    batch: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    use numpy::npyffi::{self, PY_ARRAY_API};
+    use numpy::{PyArrayDescrMethods, PyArrayMethods};
+    let f32 = std::mem::size_of::<T>() == 4;
+    let cell = &EYES[2 * gid as usize + usize::from(f32)];
+    let eye = cell.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+        let e = new_out::<T>(py, &[d, d], &[])?;
+        let o = out_slice(&e);
+        for (i, x) in o.iter_mut().enumerate() {
+            *x = if i % (d + 1) == 0 { T::ONE } else { T::ZERO };
+        }
+        Ok(freeze(e).unbind())
+    })?;
+    let eye = eye.bind(py);
+    if batch.is_empty() {
+        return Ok(eye.clone());
+    }
+    let e = eye.cast::<PyArrayDyn<T>>()?;
+    let size = std::mem::size_of::<T>() as npyffi::npy_intp;
+    let mut dims: Vec<npyffi::npy_intp> = batch.iter().map(|&n| n as npyffi::npy_intp).collect();
+    dims.extend([d as npyffi::npy_intp, d as npyffi::npy_intp]);
+    let mut strides = vec![0 as npyffi::npy_intp; batch.len()];
+    strides.extend([d as npyffi::npy_intp * size, size]);
+    let descr = numpy::dtype::<T>(py).into_dtype_ptr();
+    // SAFETY: a read-only view of the live `d × d` identity, which it keeps
+    // alive as its base (SetBaseObject steals the new reference).
+    unsafe {
+        let ptr = PY_ARRAY_API.PyArray_NewFromDescr(
+            py,
+            npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type),
+            descr,
+            dims.len() as std::os::raw::c_int,
+            dims.as_mut_ptr(),
+            strides.as_mut_ptr(),
+            e.data() as *mut std::os::raw::c_void,
+            0,
+            std::ptr::null_mut(),
+        );
+        let ptr = Bound::from_owned_ptr_or_err(py, ptr)?;
+        PY_ARRAY_API.PyArray_SetBaseObject(
+            py,
+            ptr.as_ptr() as *mut npyffi::PyArrayObject,
+            eye.clone().into_ptr(),
+        );
+        Ok(ptr)
+    }
+}
+
+/// `(value, J)` of a kernel and the identity: `(value, J, I)` or, with
+/// `i_first`, `(value, I, J)`.
+fn with_identity<'py, T: Float>(
+    py: Python<'py>,
+    gid: u8,
+    d: usize,
+    r: Bound<'py, PyAny>,
+    i_first: bool,
+) -> Out<'py> {
+    let t = r.cast_into::<PyTuple>()?;
+    let (v, j) = (t.get_item(0)?, t.get_item(1)?);
+    let batch: Vec<usize> = {
+        let a = j.cast::<numpy::PyUntypedArray>()?;
+        let s = numpy::PyUntypedArrayMethods::shape(a);
+        s[..s.len() - 2].to_vec()
+    };
+    let i = identity_jacobian::<T>(py, gid, d, &batch)?;
+    let items = if i_first { [v, i, j] } else { [v, j, i] };
+    Ok(PyTuple::new(py, items)?.into_any())
 }
 
 // -------------------------------------------------- the generic kernels
@@ -720,6 +874,36 @@ where
     )
 }
 
+/// A pair operation whose second Jacobian is the identity: the kernel
+/// writes the value and the first Jacobian, the identity is
+/// [`identity_jacobian`].
+fn pair_jac_eye<'py, G: LieGroup>(
+    py: Python<'py>,
+    gid: u8,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    f: impl Fn(&G, &G) -> (G, G::Jacobian) + Send + Sync,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
+    let pn = names(gid).0;
+    let z = dims::<G>();
+    let r = bin_multi::<G::Scalar, G::Params, G::Params, (G::Params, G::Jacobian)>(
+        py,
+        (a, pn, &z.p),
+        (b, pn, &z.p),
+        &[&z.p, &z.dd],
+        true,
+        None,
+        |x, y| {
+            let (v, j) = f(&el::<G>(x), &el::<G>(y));
+            (v.params(), j)
+        },
+    )?;
+    with_identity::<G::Scalar>(py, gid, G::DOF, r, false)
+}
+
 fn compose_jac_k<'py, G: LieGroup>(
     py: Python<'py>,
     gid: u8,
@@ -729,9 +913,9 @@ fn compose_jac_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair_jac::<G, G::Params>(py, gid, a, b, &[G::PARAMS], true, |x, y| {
-        let (z, ja, jb) = x.compose_jac(y);
-        (z.params(), ja, jb)
+    pair_jac_eye::<G>(py, gid, a, b, |x, y| {
+        let (z, ja, _) = x.compose_jac(y);
+        (z, ja)
     })
 }
 
@@ -744,9 +928,9 @@ fn between_jac_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair_jac::<G, G::Params>(py, gid, a, b, &[G::PARAMS], true, |x, y| {
-        let (z, ja, jb) = x.between_jac(y);
-        (z.params(), ja, jb)
+    pair_jac_eye::<G>(py, gid, a, b, |x, y| {
+        let (z, ja, _) = x.between_jac(y);
+        (z, ja)
     })
 }
 
@@ -781,6 +965,22 @@ where
 {
     let (pn, tn) = names(gid);
     let z = dims::<G>();
+    if left {
+        // J_X = I: the kernel writes Y and J_τ
+        let r = bin_multi::<G::Scalar, G::Params, G::Tangent, (G::Params, G::Jacobian)>(
+            py,
+            (x, pn, &z.p),
+            (v, tn, &z.d),
+            &[&z.p, &z.dd],
+            true,
+            Some(singular(tn)),
+            |p, t| {
+                let (y, _, jt) = el::<G>(p).plus_left_jac(t);
+                (y.params(), jt)
+            },
+        )?;
+        return with_identity::<G::Scalar>(py, gid, G::DOF, r, true);
+    }
     bin_multi::<G::Scalar, G::Params, G::Tangent, (G::Params, G::Jacobian, G::Jacobian)>(
         py,
         (x, pn, &z.p),
@@ -789,12 +989,7 @@ where
         true,
         Some(singular(tn)),
         |p, t| {
-            let g = el::<G>(p);
-            let (y, jx, jt) = if left {
-                g.plus_left_jac(t)
-            } else {
-                g.plus_right_jac(t)
-            };
+            let (y, jx, jt) = el::<G>(p).plus_right_jac(t);
             (y.params(), jx, jt)
         },
     )
@@ -914,13 +1109,13 @@ ops! {
     log_jac(x) [gid, x] => log_jac_k;
     /// `(params of X⁻¹, −Ad(X))`.
     inverse_jac(x) [gid, x] => inverse_jac_k;
-    /// `(params of A ∘ B, Ad(B⁻¹), I)`.
+    /// `(params of A ∘ B, Ad(B⁻¹), I)`, `I` a read-only broadcast view.
     compose_jac(a, b: arr) [gid, a, b] => compose_jac_k;
-    /// `(params of A⁻¹ ∘ B, −Ad(Z⁻¹), I)`.
+    /// `(params of A⁻¹ ∘ B, −Ad(Z⁻¹), I)`, `I` a read-only broadcast view.
     between_jac(a, b: arr) [gid, a, b] => between_jac_k;
     /// `(A ⊖ B, J_A, J_B)`.
     minus_jac(a, b: arr, left: flag) [gid, a, b, left=false] => minus_jac_k;
-    /// `(params of X ⊕ τ, J_X, J_τ)`.
+    /// `(params of X ⊕ τ, J_X, J_τ)` (left: `J_X = I`, a read-only broadcast view).
     plus_jac(x, v: arr, left: flag) [gid, x, v, left=false] => plus_jac_k;
     /// `(X p, ∂/∂X (..., N, D), ∂/∂p (..., N, N))`.
     act_jac(x, p: arr) [gid, x, p] => act_jac_k;

@@ -143,35 +143,42 @@ pub trait LieGroup: Copy + Sized {
     fn act_jacobians(&self, p: &Self::Point) -> (Self::ActJacobian, Self::PointJacobian);
 
     /// The left Jacobian `J_l(τ) = J_r(−τ)`: `Exp(τ + δ) ≈ Exp(J_l(τ) δ) ∘ Exp(τ)`.
+    #[inline]
     fn left_jacobian(tau: &Self::Tangent) -> Self::Jacobian {
         Self::right_jacobian(&negated(tau))
     }
     /// The inverse left Jacobian `J_l⁻¹(τ) = J_r⁻¹(−τ)`.
+    #[inline]
     fn left_jacobian_inv(tau: &Self::Tangent) -> Self::Jacobian {
         Self::right_jacobian_inv(&negated(tau))
     }
 
     /// `self⁻¹ ∘ other`, the motion from `self` to `other`.
+    #[inline]
     fn between(&self, other: &Self) -> Self {
         self.inverse().compose(other)
     }
 
     /// Right plus: `self ∘ Exp(τ)`.
+    #[inline]
     fn plus_right(&self, tau: &Self::Tangent) -> Self {
         self.compose(&Self::exp(tau))
     }
 
     /// Left plus: `Exp(τ) ∘ self`.
+    #[inline]
     fn plus_left(&self, tau: &Self::Tangent) -> Self {
         Self::exp(tau).compose(self)
     }
 
     /// Right minus: `Log(other⁻¹ ∘ self)`, so `other.plus_right(self.minus_right(other)) == self`.
+    #[inline]
     fn minus_right(&self, other: &Self) -> Self::Tangent {
         other.between(self).log()
     }
 
     /// Left minus: `Log(self ∘ other⁻¹)`.
+    #[inline]
     fn minus_left(&self, other: &Self) -> Self::Tangent {
         self.compose(&other.inverse()).log()
     }
@@ -183,22 +190,26 @@ pub trait LieGroup: Copy + Sized {
     // with `⊕`/`⊖` on the tangent side for vector-valued `f`.
 
     /// `(X⁻¹, J)` with `J = ∂X⁻¹/∂X = −Ad(X)` (Solà et al., eq. 62).
+    #[inline]
     fn inverse_jac(&self) -> (Self, Self::Jacobian) {
         (self.inverse(), negated(&self.adjoint()))
     }
 
     /// `(Exp(τ), J_r(τ))`: `Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)` (eq. 69).
+    #[inline]
     fn exp_jac(tau: &Self::Tangent) -> (Self, Self::Jacobian) {
         (Self::exp(tau), Self::right_jacobian(tau))
     }
 
     /// `(τ, J_r⁻¹(τ))` with `τ = Log(X)`: `Log(X ∘ Exp(δ)) ≈ τ + J_r⁻¹(τ) δ` (eq. 71).
+    #[inline]
     fn log_jac(&self) -> (Self::Tangent, Self::Jacobian) {
         let tau = self.log();
         (tau, Self::right_jacobian_inv(&tau))
     }
 
     /// `(Z, J_X, J_Y)` for `Z = X ∘ Y`: `J_X = Ad(Y⁻¹)`, `J_Y = I` (eqs. 64–65).
+    #[inline]
     fn compose_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         (
             self.compose(other),
@@ -209,6 +220,7 @@ pub trait LieGroup: Copy + Sized {
 
     /// `(Z, J_X, J_Y)` for `Z = X⁻¹ ∘ Y`: `J_X = −Ad(Z⁻¹)`, `J_Y = I` (from
     /// eqs. 62, 64, 65 by the chain rule).
+    #[inline]
     fn between_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         let z = self.between(other);
         (
@@ -220,6 +232,7 @@ pub trait LieGroup: Copy + Sized {
 
     /// `(Y, J_X, J_τ)` for `Y = X ∘ Exp(τ)`: `J_X = Ad(Exp(τ))⁻¹ = Ad(Exp(−τ))`,
     /// `J_τ = J_r(τ)` (eqs. 179–180).
+    #[inline]
     fn plus_right_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
         let e = Self::exp(tau);
         (
@@ -231,6 +244,7 @@ pub trait LieGroup: Copy + Sized {
 
     /// `(Y, J_X, J_τ)` for `Y = Exp(τ) ∘ X`: `J_X = I`, `J_τ = Ad(Y⁻¹) J_l(τ)`
     /// (right perturbations of `X` and `Y`: `Exp(J_l δ) Y = Y Exp(Ad(Y⁻¹) J_l δ)`).
+    #[inline]
     fn plus_left_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
         let y = Self::exp(tau).compose(self);
         let j = mat_mul::<Self::Scalar, Self::Jacobian>(
@@ -243,6 +257,7 @@ pub trait LieGroup: Copy + Sized {
 
     /// `(τ, J_X, J_Y)` for `τ = Log(Y⁻¹ ∘ X)`: `J_X = J_r⁻¹(τ)`, `J_Y = −J_l⁻¹(τ)`
     /// (eqs. 181–182).
+    #[inline]
     fn minus_right_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
         let tau = self.minus_right(other);
         (
@@ -254,6 +269,7 @@ pub trait LieGroup: Copy + Sized {
 
     /// `(τ, J_X, J_Y)` for `τ = Log(X ∘ Y⁻¹)`: `J_X = J_r⁻¹(τ) Ad(Y)`,
     /// `J_Y = −J_X` (`X Exp(δ) Y⁻¹ = Exp(τ) Exp(Ad(Y) δ)`).
+    #[inline]
     fn minus_left_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
         let tau = self.minus_left(other);
         let jx = mat_mul::<Self::Scalar, Self::Jacobian>(
@@ -265,6 +281,7 @@ pub trait LieGroup: Copy + Sized {
     }
 
     /// `(X p, ∂(X p)/∂X, ∂(X p)/∂p)`: the action with [`act_jacobians`](LieGroup::act_jacobians).
+    #[inline]
     fn act_jac(&self, p: &Self::Point) -> (Self::Point, Self::ActJacobian, Self::PointJacobian) {
         let (jx, jp) = self.act_jacobians(p);
         (self.act(p), jx, jp)
