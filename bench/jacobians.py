@@ -93,9 +93,7 @@ def main(argv=None) -> None:
     ref_ns = {"np": np, "x": rng.normal(size=4), "y": rng.normal(size=4)}
     ref = median_us("np.multiply(x, y)", ref_ns, number, repeat)
     print(f"np.multiply(x, y): {ref:.3f} µs\n")
-    print(
-        "| group | operation | plain | / np.multiply (≤ 1) | jacobians=True | / np.multiply (≤ 3.5) |"
-    )
+    print("| group | operation | plain | / multiply (≤ 1) | jacobians=True | / multiply (≤ 3.5) |")
     print("|---|---|---:|---:|---:|---:|")
     for G in (liekit.SO3, liekit.SE3):
         ns = setup(G, (), rng)

@@ -216,7 +216,7 @@ unsafe fn view_of<'py, T: Float>(
     use numpy::npyffi::{self, PY_ARRAY_API};
     use numpy::{PyArrayDescrMethods, PyArrayMethods};
     let mut dims: Vec<npyffi::npy_intp> = shape.iter().map(|&d| d as npyffi::npy_intp).collect();
-    let data = unsafe { (base.data() as *mut T).add(offset) };
+    let data = unsafe { base.data().add(offset) };
     let descr = numpy::dtype::<T>(py).into_dtype_ptr();
     let ptr = unsafe {
         PY_ARRAY_API.PyArray_NewFromDescr(
