@@ -189,6 +189,27 @@ pub trait LieGroup: Copy + Sized {
     // `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (Solà et al. 2018, Sec. III-C, eq. 41),
     // with `⊕`/`⊖` on the tangent side for vector-valued `f`.
 
+    /// `Ad(X⁻¹) = Ad(X)⁻¹`. SE(n) computes it without forming `X⁻¹`
+    /// ([`crate::se::Se`]).
+    #[inline]
+    fn adjoint_inv(&self) -> Self::Jacobian {
+        self.inverse().adjoint()
+    }
+
+    /// The product `a b` of two of the group's `DOF × DOF` adjoints or
+    /// Jacobians (not of arbitrary matrices: SE(n) multiplies only the blocks
+    /// that are not zero, as both are block upper triangular there).
+    #[inline]
+    fn jac_mul(a: &Self::Jacobian, b: &Self::Jacobian) -> Self::Jacobian {
+        mat_mul::<Self::Scalar, Self::Jacobian>(a, b, Self::DOF)
+    }
+
+    /// `(J_r⁻¹(τ), J_l⁻¹(τ))` together. SO(3): `J_l⁻¹ = (J_r⁻¹)ᵀ`, one matrix.
+    #[inline]
+    fn right_left_jacobian_inv(tau: &Self::Tangent) -> (Self::Jacobian, Self::Jacobian) {
+        (Self::right_jacobian_inv(tau), Self::left_jacobian_inv(tau))
+    }
+
     /// `(X⁻¹, J)` with `J = ∂X⁻¹/∂X = −Ad(X)` (Solà et al., eq. 62).
     #[inline]
     fn inverse_jac(&self) -> (Self, Self::Jacobian) {
@@ -213,7 +234,7 @@ pub trait LieGroup: Copy + Sized {
     fn compose_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         (
             self.compose(other),
-            other.inverse().adjoint(),
+            other.adjoint_inv(),
             identity_jacobian::<Self>(),
         )
     }
@@ -223,11 +244,7 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn between_jac(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         let z = self.between(other);
-        (
-            z,
-            negated(&z.inverse().adjoint()),
-            identity_jacobian::<Self>(),
-        )
+        (z, negated(&z.adjoint_inv()), identity_jacobian::<Self>())
     }
 
     /// `(Y, J_X, J_τ)` for `Y = X ∘ Exp(τ)`: `J_X = Ad(Exp(τ))⁻¹ = Ad(Exp(−τ))`,
@@ -235,11 +252,7 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn plus_right_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
         let e = Self::exp(tau);
-        (
-            self.compose(&e),
-            e.inverse().adjoint(),
-            Self::right_jacobian(tau),
-        )
+        (self.compose(&e), e.adjoint_inv(), Self::right_jacobian(tau))
     }
 
     /// `(Y, J_X, J_τ)` for `Y = Exp(τ) ∘ X`: `J_X = I`, `J_τ = Ad(Y⁻¹) J_l(τ)`
@@ -247,11 +260,7 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn plus_left_jac(&self, tau: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
         let y = Self::exp(tau).compose(self);
-        let j = mat_mul::<Self::Scalar, Self::Jacobian>(
-            &y.inverse().adjoint(),
-            &Self::left_jacobian(tau),
-            Self::DOF,
-        );
+        let j = Self::jac_mul(&y.adjoint_inv(), &Self::left_jacobian(tau));
         (y, identity_jacobian::<Self>(), j)
     }
 
@@ -260,11 +269,8 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn minus_right_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
         let tau = self.minus_right(other);
-        (
-            tau,
-            Self::right_jacobian_inv(&tau),
-            negated(&Self::left_jacobian_inv(&tau)),
-        )
+        let (jr, jl) = Self::right_left_jacobian_inv(&tau);
+        (tau, jr, negated(&jl))
     }
 
     /// `(τ, J_X, J_Y)` for `τ = Log(X ∘ Y⁻¹)`: `J_X = J_r⁻¹(τ) Ad(Y)`,
@@ -272,11 +278,7 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn minus_left_jac(&self, other: &Self) -> (Self::Tangent, Self::Jacobian, Self::Jacobian) {
         let tau = self.minus_left(other);
-        let jx = mat_mul::<Self::Scalar, Self::Jacobian>(
-            &Self::right_jacobian_inv(&tau),
-            &other.adjoint(),
-            Self::DOF,
-        );
+        let jx = Self::jac_mul(&Self::right_jacobian_inv(&tau), &other.adjoint());
         (tau, jx, negated(&jx))
     }
 

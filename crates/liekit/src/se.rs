@@ -368,6 +368,63 @@ impl<R: SeRotation> LieGroup for Se<R> {
         let rm = self.r.to_matrix();
         assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
     }
+    /// `Ad(X⁻¹) = [[R⁻¹, R⁻¹ M(t)], [0, Ad_R⁻¹]]`, from `X` directly (the
+    /// top-right block of `Ad` at `(R⁻¹, −R⁻¹t)` is `M(R⁻¹t) Ad_{R⁻¹} = R⁻¹ M(t)`
+    /// by the equivariance `M(R p) = R M(p) Ad_R⁻¹`): no rotated translation.
+    #[inline]
+    fn adjoint_inv(&self) -> R::SeJacobian {
+        let ri = self.r.inverse();
+        let rm = ri.to_matrix();
+        let m = R::generator(&self.t);
+        let n = R::POINT_DIM;
+        let d = R::DOF;
+        let finite = self.t.as_ref().iter().all(|x| x.is_finite());
+        let mul = |a: R::Scalar, b: R::Scalar| {
+            if finite {
+                a * b
+            } else {
+                crate::real::mul0(a, b)
+            }
+        };
+        let mut top = R::ActJacobian::zeroed();
+        for i in 0..n {
+            for j in 0..d {
+                let mut s = mul(rm.as_ref()[i * n], m.as_ref()[j]);
+                for k in 1..n {
+                    s += mul(rm.as_ref()[i * n + k], m.as_ref()[k * d + j]);
+                }
+                top.as_mut()[i * d + j] = s;
+            }
+        }
+        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ri.adjoint()))
+    }
+    /// `[[A₁, B₁], [0, C₁]] [[A₂, B₂], [0, C₂]] = [[A₁A₂, A₁B₂ + B₁C₂], [0, C₁C₂]]`:
+    /// adjoints and Jacobians of SE(n) are block upper triangular, so the
+    /// zero block is not multiplied.
+    #[inline]
+    fn jac_mul(a: &R::SeJacobian, b: &R::SeJacobian) -> R::SeJacobian {
+        let (n, d) = (R::POINT_DIM, R::DOF);
+        let w = n + d;
+        let (a, b) = (a.as_ref(), b.as_ref());
+        let mut c = R::SeJacobian::zeroed();
+        for i in 0..w {
+            // row i of a is zero in columns < n when i ≥ n
+            let k0 = if i < n { 0 } else { n };
+            for j in 0..w {
+                // column j of b is zero in rows ≥ n when j < n
+                let k1 = if j < n { n } else { w };
+                if k0 >= k1 {
+                    continue;
+                }
+                let mut s = a[i * w + k0] * b[k0 * w + j];
+                for k in k0 + 1..k1 {
+                    s += a[i * w + k] * b[k * w + j];
+                }
+                c.as_mut()[i * w + j] = s;
+            }
+        }
+        c
+    }
     /// `ad([ρ, φ]) = [[φ^, −M(ρ)], [0, ad(φ)]]`.
     #[inline]
     fn ad(tau: &R::SeTangent) -> R::SeJacobian {

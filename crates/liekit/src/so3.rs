@@ -424,6 +424,42 @@ impl<T: Real> LieGroup for So3<T> {
     fn right_jacobian_inv(tau: &[T; 3]) -> [T; 9] {
         flat3(&right_jacobian_inv(tau))
     }
+    /// `(ω, J_r⁻¹(ω))` with `ω = Log(q)`: the coefficient
+    /// `D = (1 − x cot x)/θ²` (`x = θ/2`) of `J_r⁻¹ = I + ½[ω]× + D[ω]×²` from
+    /// the quaternion instead of two sines: `sin x = ‖v‖/‖q‖`,
+    /// `cos x = |w|/‖q‖` and `sin(x/2) = sin x / √(2(1 + cos x))` (no
+    /// cancellation), in the same cancellation-free form as
+    /// [`series::inv_left_jacobian_coeff`], whose series serves small θ.
+    #[inline]
+    fn log_jac(&self) -> ([T; 3], [T; 9]) {
+        let w = log(&self.q);
+        let theta = norm(&w);
+        if theta < T::EPS_POW_QUARTER || theta > series::large_angle() {
+            return (w, flat3(&right_jacobian_inv(&w)));
+        }
+        let q = &self.q;
+        let r = norm(q);
+        let s = norm(&[q[0], q[1], q[2]]) / r;
+        let c = q[3].abs() / r;
+        let sh = s / (T::TWO * (T::ONE + c)).sqrt();
+        let x = theta * T::HALF;
+        let num = T::TWO * x * sh * sh - x * x * x * series::x_minus_sin_over_cube(x);
+        let d = num / (s * theta * theta);
+        let k = hat(&w);
+        let k2 = mul3(&k, &k);
+        (w, flat3(&lincomb3(&[(T::ONE, &eye3()), (T::HALF, &k), (d, &k2)])))
+    }
+    /// `J_l⁻¹(ω) = J_r⁻¹(−ω) = J_r⁻¹(ω)ᵀ` (`[−ω]× = [ω]×ᵀ`): one matrix, transposed.
+    #[inline]
+    fn right_left_jacobian_inv(tau: &[T; 3]) -> ([T; 9], [T; 9]) {
+        let j = right_jacobian_inv(tau);
+        let t = [
+            [j[0][0], j[1][0], j[2][0]],
+            [j[0][1], j[1][1], j[2][1]],
+            [j[0][2], j[1][2], j[2][2]],
+        ];
+        (flat3(&j), flat3(&t))
+    }
     /// `∂(R p)/∂R = −R [p]×` (Solà et al., App. B), `∂(R p)/∂p = R`.
     #[inline]
     fn act_jacobians(&self, p: &[T; 3]) -> ([T; 9], [T; 9]) {
