@@ -64,6 +64,41 @@ pub trait SeRotation: LieGroup {
     ) -> (Self::PointJacobian, Self::ActJacobian, Self::Jacobian);
     /// `M(p)` (`n × dof`) with `φ^ p = M(p) φ`.
     fn generator(p: &Self::Point) -> Self::ActJacobian;
+    /// `(Exp(φ), V(φ) ρ, jr_blocks(ρ, φ))`: the exponential with its right
+    /// Jacobian, sharing what they can (the default computes each).
+    #[allow(clippy::type_complexity)]
+    #[inline]
+    fn exp_jr(
+        rho: &Self::Point,
+        phi: &Self::Tangent,
+    ) -> (
+        Self,
+        Self::Point,
+        (Self::PointJacobian, Self::ActJacobian, Self::Jacobian),
+    ) {
+        (
+            Self::exp(phi),
+            Self::v_times(phi, rho),
+            Self::jr_blocks(rho, phi),
+        )
+    }
+    /// [`jr_inv_blocks`](SeRotation::jr_inv_blocks) at `(ρ, φ)` and at
+    /// `(−ρ, −φ)` (the inverse right and left Jacobians), sharing what they
+    /// can: the default computes both.
+    #[allow(clippy::type_complexity)]
+    #[inline]
+    fn jr_inv_blocks_pair(
+        rho: &Self::Point,
+        phi: &Self::Tangent,
+    ) -> (
+        (Self::PointJacobian, Self::ActJacobian, Self::Jacobian),
+        (Self::PointJacobian, Self::ActJacobian, Self::Jacobian),
+    ) {
+        (
+            Self::jr_inv_blocks(rho, phi),
+            Self::jr_inv_blocks(&crate::lie::negated(rho), &crate::lie::negated(phi)),
+        )
+    }
 }
 
 /// An element of SE(n) over the rotation group `R`: a rotation and a
@@ -449,6 +484,30 @@ impl<R: SeRotation> LieGroup for Se<R> {
     fn right_jacobian_inv(tau: &R::SeTangent) -> R::SeJacobian {
         let (rho, phi) = Self::split(tau);
         assemble::<R>(R::jr_inv_blocks(&rho, &phi))
+    }
+    /// `(Exp(τ), J_r(τ))` from [`SeRotation::exp_jr`].
+    #[inline]
+    fn exp_jac(tau: &R::SeTangent) -> (Self, R::SeJacobian) {
+        let (rho, phi) = Self::split(tau);
+        let (r, t, blocks) = R::exp_jr(&rho, &phi);
+        (Se { r, t }, assemble::<R>(blocks))
+    }
+    /// `(X ∘ Exp(τ), Ad(Exp(τ))⁻¹, J_r(τ))`, the exponential and its
+    /// Jacobian from [`SeRotation::exp_jr`].
+    #[inline]
+    fn plus_right_jac(&self, tau: &R::SeTangent) -> (Self, R::SeJacobian, R::SeJacobian) {
+        let (rho, phi) = Self::split(tau);
+        let (r, t, blocks) = R::exp_jr(&rho, &phi);
+        let e = Se { r, t };
+        (self.compose(&e), e.adjoint_inv(), assemble::<R>(blocks))
+    }
+    /// `(J_r⁻¹(τ), J_l⁻¹(τ) = J_r⁻¹(−τ))` from
+    /// [`SeRotation::jr_inv_blocks_pair`].
+    #[inline]
+    fn right_left_jacobian_inv(tau: &R::SeTangent) -> (R::SeJacobian, R::SeJacobian) {
+        let (rho, phi) = Self::split(tau);
+        let (r, l) = R::jr_inv_blocks_pair(&rho, &phi);
+        (assemble::<R>(r), assemble::<R>(l))
     }
     /// `∂(R p + t)/∂X = [R, ∂(R p)/∂R]`; `∂/∂p = R`.
     #[inline]

@@ -13,7 +13,7 @@
 //! * Jacobian blocks: Barfoot's `Q` ([`q_block`]) and the closed form of the
 //!   inverse's top-right block ([`inv_q_block`]).
 
-use crate::lie::negated;
+use crate::lie::{negated, LieGroup};
 use crate::mat::{flat3, lincomb3, mul3};
 use crate::quat;
 use crate::real::{norm, Real};
@@ -62,13 +62,7 @@ pub fn v_times<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
     let theta = norm(phi);
     let y = if theta <= series::large_angle() {
         let (b, c) = so3::v_coeffs(theta);
-        let u = cross(phi, &rho);
-        let w = cross(phi, &u);
-        [
-            rho[0] + b * u[0] + c * w[0],
-            rho[1] + b * u[1] + c * w[1],
-            rho[2] + b * u[2] + c * w[2],
-        ]
+        v_times_with(phi, &rho, b, c)
     } else {
         v_times_large(phi, &rho)
     };
@@ -77,6 +71,18 @@ pub fn v_times<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
     } else {
         [y[0] * s, y[1] * s, y[2] * s]
     }
+}
+
+/// `ρ + B φ×ρ + C φ×(φ×ρ)` for the coefficients of [`so3::v_coeffs`].
+#[inline(always)]
+fn v_times_with<T: Real>(phi: &[T; 3], rho: &[T; 3], b: T, c: T) -> [T; 3] {
+    let u = cross(phi, rho);
+    let w = cross(phi, &u);
+    [
+        rho[0] + b * u[0] + c * w[0],
+        rho[1] + b * u[1] + c * w[1],
+        rho[2] + b * u[2] + c * w[2],
+    ]
 }
 
 #[cold]
@@ -167,28 +173,43 @@ fn q_block_scaled<T: Real>(rho: &[T; 3], phi: &[T; 3]) -> (quat::Mat3<T>, T) {
     let c = series::x_minus_sin_over_cube(theta);
     let e = series::cos_remainder_over_4(theta);
     let h = series::se3_q_coeff(theta);
-    let p = hat(&rho);
+    (q_entries(&rho, phi, c, e, h), s)
+}
+
+/// The entries of Barfoot's `Q` from its coefficients `C, E, H`, without
+/// matrix products. With `K = [φ]×`, `P = [ρ]×`, `s = φ·ρ`, `u = φ × ρ`, the
+/// identities `[a]×[b]× = b aᵀ − (a·b) I` and `[a]×[b]×[a]× = −(a·b)[a]×` reduce
+/// every product: `KP + PK = ρφᵀ + φρᵀ − 2sI`, `KPK = −sK`,
+/// `K²P + PK² = uφᵀ − φuᵀ − 2sK`, `KPK² + K²PK = −2sK²`, so
+/// `Q = ½P + C(ρφᵀ + φρᵀ − 2sI) + (E − C)sK + E(uφᵀ − φuᵀ) − 2Hs(φφᵀ − θ²I)`.
+/// On the diagonal the identity terms are folded in without cancellation:
+/// `2ρᵢφᵢ − 2s = −2(ρⱼφⱼ + ρₖφₖ)`, `φᵢ² − θ² = −(φⱼ² + φₖ²)`. About 80
+/// operations instead of the seven 3×3 products (~300).
+#[inline(always)]
+fn q_entries<T: Real>(rho: &[T; 3], phi: &[T; 3], c: T, e: T, h: T) -> quat::Mat3<T> {
+    let s = phi[0] * rho[0] + phi[1] * rho[1] + phi[2] * rho[2];
+    let u = cross(phi, rho);
+    let p = hat(rho);
     let k = hat(phi);
-    let kp = mul3(&k, &p);
-    let pk = mul3(&p, &k);
-    let kpk = mul3(&kp, &k);
-    let k2p = mul3(&k, &kp);
-    let pk2 = mul3(&pk, &k);
-    let kpk2 = mul3(&kpk, &k);
-    let k2pk = mul3(&k, &kpk);
-    let three = T::from_f64(3.0);
-    let q = lincomb3(&[
-        (T::HALF, &p),
-        (c, &kp),
-        (c, &pk),
-        (c, &kpk),
-        (e, &k2p),
-        (e, &pk2),
-        (-three * e, &kpk),
-        (h, &kpk2),
-        (h, &k2pk),
-    ]);
-    (q, s)
+    let ks = (e - c) * s;
+    let h2 = -T::TWO * h * s;
+    let mut out = [[T::ZERO; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i][j] = if i == j {
+                let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+                -(T::TWO * c) * (rho[a] * phi[a] + rho[b] * phi[b])
+                    - h2 * (phi[a] * phi[a] + phi[b] * phi[b])
+            } else {
+                T::HALF * p[i][j]
+                    + c * (rho[i] * phi[j] + phi[i] * rho[j])
+                    + ks * k[i][j]
+                    + e * (u[i] * phi[j] - phi[i] * u[j])
+                    + h2 * phi[i] * phi[j]
+            };
+        }
+    }
+    out
 }
 
 #[cold]
@@ -260,6 +281,27 @@ pub fn inv_q_block<T: Real>(rho: &[T; 3], phi: &[T; 3]) -> quat::Mat3<T> {
         b
     } else {
         scale3(&b, s)
+    }
+}
+
+/// `(inv_q_block(ρ, φ), inv_q_block(−ρ, −φ))` with the coefficients (even
+/// in θ) computed once; the same bits as two calls.
+#[inline(always)]
+pub fn inv_q_block_pair<T: Real>(rho: &[T; 3], phi: &[T; 3]) -> (quat::Mat3<T>, quat::Mat3<T>) {
+    let theta = norm(phi);
+    if theta > series::large_angle() || !max_abs3(rho).is_finite() {
+        let (mr, mp) = (negated(rho), negated(phi));
+        return (inv_q_block(rho, phi), inv_q_block(&mr, &mp));
+    }
+    let (r, s) = descale(rho);
+    let d = series::inv_left_jacobian_coeff(theta);
+    let g = series::se3_inv_q_coeff(theta);
+    let b1 = inv_q_entries(&r, phi, d, g);
+    let b2 = inv_q_entries(&negated(&r), &negated(phi), d, g);
+    if s == T::ONE {
+        (b1, b2)
+    } else {
+        (scale3(&b1, s), scale3(&b2, s))
     }
 }
 
@@ -369,6 +411,44 @@ impl<T: Real> SeRotation for So3<T> {
         let ji = flat3(&so3::right_jacobian_inv(phi));
         (ji, flat3(&inv_q_block(rho, phi)), ji)
     }
+    /// `Exp(φ)`, `V(φ) ρ` and the right Jacobian's blocks with `θ` and the
+    /// coefficients `B, C` computed once (the same bits as the three calls).
+    #[inline(always)]
+    fn exp_jr(rho: &[T; 3], phi: &[T; 3]) -> (Self, [T; 3], ([T; 9], [T; 9], [T; 9])) {
+        let theta = norm(phi);
+        if theta > series::large_angle() || !(max_abs3(rho) <= T::SQRT_MAX) {
+            return (
+                <So3<T> as LieGroup>::exp(phi),
+                v_times(phi, rho),
+                Self::jr_blocks(rho, phi),
+            );
+        }
+        let (b, c) = so3::v_coeffs(theta);
+        let t = v_times_with(phi, rho, b, c);
+        let jr = flat3(&so3::right_jacobian_with(phi, b, c));
+        let e = series::cos_remainder_over_4(theta);
+        let h = series::se3_q_coeff(theta);
+        let q = q_entries(&negated(rho), &negated(phi), c, e, h);
+        (<So3<T> as LieGroup>::exp(phi), t, (jr, flat3(&q), jr))
+    }
+    /// Both inverse Jacobians' blocks with the coefficients `D`, `γ` (even in
+    /// θ) computed once: `J_r⁻¹(−φ) = J_r⁻¹(φ)ᵀ` and the top-right blocks at
+    /// `(±ρ, ±φ)` (the same bits as two separate calls).
+    #[inline(always)]
+    fn jr_inv_blocks_pair(
+        rho: &[T; 3],
+        phi: &[T; 3],
+    ) -> (([T; 9], [T; 9], [T; 9]), ([T; 9], [T; 9], [T; 9])) {
+        let ji = so3::right_jacobian_inv(phi);
+        let jt = [
+            [ji[0][0], ji[1][0], ji[2][0]],
+            [ji[0][1], ji[1][1], ji[2][1]],
+            [ji[0][2], ji[1][2], ji[2][2]],
+        ];
+        let (b1, b2) = inv_q_block_pair(rho, phi);
+        let (ji, jt) = (flat3(&ji), flat3(&jt));
+        ((ji, flat3(&b1), ji), (jt, flat3(&b2), jt))
+    }
     /// `M(p) = −[p]×` (`φ × p = −[p]× φ`).
     #[inline(always)]
     fn generator(p: &[T; 3]) -> [T; 9] {
@@ -391,6 +471,59 @@ mod tests {
         let ji = so3::right_jacobian_inv(&phi);
         let q = q_block(&[-rho[0], -rho[1], -rho[2]], &[-phi[0], -phi[1], -phi[2]]);
         neg3(&mul3(&mul3(&ji, &q), &ji))
+    }
+
+    /// Barfoot's `Q` as the matrix products of its definition.
+    fn q_by_products(rho: &[f64; 3], phi: &[f64; 3]) -> quat::Mat3<f64> {
+        use crate::mat::lincomb3;
+        let theta = norm(phi);
+        let c = series::x_minus_sin_over_cube(theta);
+        let e = series::cos_remainder_over_4(theta);
+        let h = series::se3_q_coeff(theta);
+        let (p, k) = (hat(rho), hat(phi));
+        let (kp, pk) = (mul3(&k, &p), mul3(&p, &k));
+        let kpk = mul3(&kp, &k);
+        let (k2p, pk2) = (mul3(&k, &kp), mul3(&pk, &k));
+        let (kpk2, k2pk) = (mul3(&kpk, &k), mul3(&k, &kpk));
+        lincomb3(&[
+            (0.5, &p),
+            (c, &kp),
+            (c, &pk),
+            (c, &kpk),
+            (e, &k2p),
+            (e, &pk2),
+            (-3.0 * e, &kpk),
+            (h, &kpk2),
+            (h, &k2pk),
+        ])
+    }
+
+    #[test]
+    fn q_entries_equal_the_products() {
+        // agreement to rounding (the high-precision check is the accuracy report)
+        for tau in [
+            [0.3, -1.2, 2.0, 0.5, -0.7, 1.1],
+            [1.0, 2.0, 3.0, 1e-9, 0.0, 0.0],
+            [-4.0, 0.5, 1.0, 2.0, 2.0, -0.9],
+            [1e-3, 1e3, -2.0, 3.1, 0.0, 0.03],
+            [0.2, 0.1, -0.3, 0.0, 0.0, 0.0],
+            [1.0, -1.0, 0.5, 2.5, 3.0, -1.0],
+        ] {
+            let (rho, phi) = split(&tau);
+            let a = q_block(&rho, &phi);
+            let b = q_by_products(&rho, &phi);
+            let scale = b.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!(
+                        (a[i][j] - b[i][j]).abs() <= 64.0 * f64::EPSILON * scale,
+                        "{tau:?} [{i}][{j}]: {} vs {}",
+                        a[i][j],
+                        b[i][j]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

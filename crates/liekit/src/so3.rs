@@ -147,6 +147,13 @@ pub fn right_jacobian<T: Real>(w: &[T; 3]) -> Mat3<T> {
         return right_jacobian_large(w);
     }
     let (b, c) = v_coeffs(theta);
+    right_jacobian_with(w, b, c)
+}
+
+/// `I − B [ω]× + C [ω]×²` for the coefficients `(B, C)` of [`v_coeffs`]
+/// ([`right_jacobian`] below [`series::large_angle`]).
+#[inline(always)]
+pub fn right_jacobian_with<T: Real>(w: &[T; 3], b: T, c: T) -> Mat3<T> {
     let k = hat(w);
     let k2 = mul3(&k, &k);
     lincomb3(&[(T::ONE, &eye3()), (-b, &k), (c, &k2)])
@@ -447,7 +454,10 @@ impl<T: Real> LieGroup for So3<T> {
         let d = num / (s * theta * theta);
         let k = hat(&w);
         let k2 = mul3(&k, &k);
-        (w, flat3(&lincomb3(&[(T::ONE, &eye3()), (T::HALF, &k), (d, &k2)])))
+        (
+            w,
+            flat3(&lincomb3(&[(T::ONE, &eye3()), (T::HALF, &k), (d, &k2)])),
+        )
     }
     /// `J_l⁻¹(ω) = J_r⁻¹(−ω) = J_r⁻¹(ω)ᵀ` (`[−ω]× = [ω]×ᵀ`): one matrix, transposed.
     #[inline]
