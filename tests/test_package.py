@@ -37,6 +37,43 @@ def test_every_public_api_has_a_docstring():
     assert not missing, missing
 
 
+#: The operations of the compiled base class, whose docstrings are the doc
+#: comments of ``crates/liekit-py/src/element.rs``.
+COMPILED_OPERATIONS = (
+    "compose",
+    "between",
+    "minus",
+    "plus",
+    "inverse",
+    "log",
+    "exp",
+    "act",
+    "as_matrix",
+    "adjoint",
+)
+
+
+def test_compiled_operations_have_full_docstrings_whose_examples_run():
+    """Every compiled operation documents its parameters, returns and an
+    example (numpydoc sections), and the examples are doctests that pass."""
+    import doctest
+
+    parser = doctest.DocTestParser()
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    attempted = 0
+    for name in COMPILED_OPERATIONS:
+        doc = inspect.getdoc(getattr(liekit.SO3, name)) or ""
+        for section in ("Returns\n-------", "Examples\n--------"):
+            assert section in doc, (name, section)
+        if name != "adjoint":
+            assert "Parameters\n----------" in doc, name
+        test = parser.get_doctest(doc, {}, f"_core.Element.{name}", None, 0)
+        result = runner.run(test)
+        assert result.failed == 0, name
+        attempted += result.attempted
+    assert attempted >= 30
+
+
 def test_numpy_is_the_only_runtime_dependency():
     reqs = metadata.requires("liekit") or []
     runtime = [r for r in reqs if "extra ==" not in r]

@@ -3,16 +3,28 @@
 //! It holds an element's parameters, either as the frozen NumPy array the
 //! Python layer reads as `_q`, or, for a single element made by one of the
 //! fast paths below, inline (the array is then built on first access of `_q`
-//! and cached). The hot one-element operations, `a @ b`, `inverse`, `log`,
-//! `as_matrix`, `act`, `exp` and `from_params`, are methods of this class: for
-//! one element (float64, or float32 with float32 operands) they run without
-//! any Python code or intermediate array, and for everything else (batches,
-//! mixed dtypes, `jacobians=True`, `out=`, inputs that need coercion or raise)
-//! they call the Python implementations `_*_py` of `liekit/_base.py`, so every
-//! rule of the Python layer applies unchanged.
+//! and cached).
 //!
-//! The group is read from the class attribute `_gid` (0 SO2, 1 SE2, 2 SO3,
-//! 3 SE3) on every call; a class without it always takes the Python path.
+//! The public operations `a @ b`, `compose`, `between`, `minus`, `plus`,
+//! `inverse`, `log`, `exp`, `act`, `as_matrix` and `adjoint` are methods of
+//! this class, for every group; their doc comments below are the Python
+//! docstrings users see (`help(liekit.SO3.compose)`). Each call takes one of
+//! three paths:
+//!
+//! 1. one element (float64, or float32 with float32 operands): the core
+//!    operation (or its `*_jac` method) runs inline, with no Python code and
+//!    no intermediate array;
+//! 2. anything else: the batch kernel of the operation table
+//!    (`crate::ops`, `_core.<op>(gid, ...)`, or `_core.<op>_jac` with
+//!    `jacobians=True`), on the stored parameter array;
+//! 3. if that kernel refuses its inputs with a `TypeError` (a list, integers,
+//!    mixed float32/float64, non-contiguous or unaligned arrays): the one
+//!    generic fallback `liekit._base._coerced`, which converts the inputs and
+//!    calls the same kernel again.
+//!
+//! The group is read from the class attribute `_gid` (an index of
+//! `_core.GROUPS`: 0 SO2, 1 SE2, 2 SO3, 3 SE3) and cached per class; on a
+//! class without it the operations raise.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyAttributeError, PyTypeError, PyValueError};
@@ -24,7 +36,7 @@ use liekit::{LieGroup, Real};
 
 /// The most parameters of any group (SE3: quaternion + translation).
 const MAXP: usize = 7;
-/// No group: a class without `_gid` (always the Python path), or no inline
+/// No group: a class without `_gid` (the operations raise), or no inline
 /// parameters.
 const NONE: u8 = u8::MAX;
 
@@ -58,8 +70,9 @@ fn point_dim(gid: u8) -> usize {
     with_one!(false, gid, G => G::POINT_DIM, else 0)
 }
 
-/// The base class of `liekit.SO2`, `SE2`, `SO3` and `SE3` (see the module
-/// docs of `liekit/_base.py` for the user-facing API).
+/// The base class of `liekit.SO2`, `SE2`, `SO3` and `SE3`: the parameters
+/// and the operations every group shares (the Python subclasses, via
+/// `liekit._base.LieGroup`, add the constructors and conversions).
 #[pyclass(subclass, module = "liekit._core", name = "Element")]
 pub(crate) struct Element {
     /// Inline parameters of a single element, of group `inline_gid` (when it
@@ -491,8 +504,18 @@ impl Element {
         self.inline_gid = NONE;
     }
 
-    /// `self @ other`: the group product (see `compose`). `@` between an
-    /// element and an array is a `TypeError` that says to use `act`.
+    /// `self @ other`: the group product `self ∘ other`, as `self.compose(other)`.
+    ///
+    /// `(a @ b).act(p) == a.act(b.act(p))`: `b` is applied first. Batch shapes
+    /// broadcast; the formulas and dtype rules are those of `compose` (this is
+    /// `compose` without Jacobians).
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     `other` is an element of another group (`SO3 @ SE3`), or an array or
+    ///     list (`X @ points`): '@' composes elements, `X.act(points)` transforms
+    ///     points. For other operands Python's `NotImplemented` protocol applies.
     fn __matmul__<'py>(
         slf: &Bound<'py, Self>,
         other: &Bound<'py, PyAny>,
@@ -513,8 +536,61 @@ impl Element {
         Element::compose(slf, other, false)
     }
 
-    /// Group product `self ∘ other` (`other` applied first); see the Python
-    /// class for the documentation.
+    /// Group product `Z = self ∘ other` (`other` applied first); also `self @ other`.
+    ///
+    /// `Z.act(p) == self.act(other.act(p))`. Per group: SO3 the Hamilton
+    /// quaternion product, SO2 the complex product (each renormalized by one
+    /// Newton step, so long chains of products stay on the group); SE3 and SE2
+    /// `(R₁, t₁) ∘ (R₂, t₂) = (R₁R₂, t₁ + R₁t₂)`.
+    ///
+    /// Parameters
+    /// ----------
+    /// other : element of the same class
+    ///     Its batch shape broadcasts with `self.shape` (NumPy's rules).
+    /// jacobians : bool, default False
+    ///     Also return the Jacobians with respect to `self` and `other`.
+    ///
+    /// Returns
+    /// -------
+    /// Z : element of the same class
+    ///     Batch shape `np.broadcast_shapes(self.shape, other.shape)`.
+    /// J_self : ndarray, shape `Z.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: `Ad(other⁻¹) = Ad(other)⁻¹` (eq. 64).
+    /// J_other : ndarray, shape `Z.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: the identity (eq. 65), as a read-only
+    ///     view of one shared identity (zero strides over the batch axes, as
+    ///     `np.broadcast_to(np.eye(dof), shape)`); `np.array(J_other)` gives a
+    ///     writeable copy.
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     `other` is not an element of the same group.
+    /// ValueError
+    ///     The batch shapes do not broadcast.
+    ///
+    /// Notes
+    /// -----
+    /// dtype: float32 operands give float32, float64 operands float64; a float32
+    /// element with a float64 one is promoted to float64 first (renormalized in
+    /// float64), so the result is float64, at float64 accuracy.
+    ///
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SO3
+    /// >>> a, b = SO3.rz(0.5), SO3.rz(0.25)
+    /// >>> (a @ b).log()
+    /// array([0.  , 0.  , 0.75])
+    /// >>> z, j_a, j_b = a.compose(SO3.random(4, rng=0), jacobians=True)
+    /// >>> z.shape, j_a.shape, j_b.flags.writeable
+    /// ((4,), (4, 3, 3), False)
     #[pyo3(signature = (other, jacobians=false))]
     fn compose<'py>(
         slf: &Bound<'py, Self>,
@@ -524,7 +600,61 @@ impl Element {
         Element::pair_op(slf, other, jacobians, "compose")
     }
 
-    /// `self⁻¹ ∘ other`; see the Python class for the documentation.
+    /// `Z = self⁻¹ ∘ other`: the motion from `self` to `other` (`self @ Z == other`).
+    ///
+    /// Per group: SO3, SO2 `R_selfᵀ R_other`; SE3, SE2
+    /// `(R₁ᵀR₂, R₁ᵀ(t₂ − t₁))` with `(R₁, t₁) = self`, `(R₂, t₂) = other`: the
+    /// translations are subtracted before the one rotation, so nearby poses far
+    /// from the origin keep their full relative accuracy (`self.inverse() @
+    /// other` rotates both translations and loses it).
+    ///
+    /// Parameters
+    /// ----------
+    /// other : element of the same class
+    ///     Its batch shape broadcasts with `self.shape`.
+    /// jacobians : bool, default False
+    ///     Also return the Jacobians with respect to `self` and `other`.
+    ///
+    /// Returns
+    /// -------
+    /// Z : element of the same class
+    ///     Batch shape `np.broadcast_shapes(self.shape, other.shape)`.
+    /// J_self : ndarray, shape `Z.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: `−Ad(Z⁻¹)` (eqs. 62, 64, 65 by the chain
+    ///     rule).
+    /// J_other : ndarray, shape `Z.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: the identity, as a read-only view of one
+    ///     shared identity (zero strides over the batch axes, as
+    ///     `np.broadcast_to(np.eye(dof), shape)`); `np.array(J_other)` gives a
+    ///     writeable copy.
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     `other` is not an element of the same group.
+    /// ValueError
+    ///     The batch shapes do not broadcast.
+    ///
+    /// Notes
+    /// -----
+    /// dtype: float32 operands give float32, float64 operands float64; a float32
+    /// element with a float64 one is promoted to float64 first (renormalized in
+    /// float64), so the result is float64, at float64 accuracy.
+    ///
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SE2
+    /// >>> a = SE2.from_xy_theta(1.0, 2.0, np.pi / 2)
+    /// >>> b = SE2.from_xy_theta(1.0, 3.0, np.pi / 2)
+    /// >>> np.round(a.between(b).params, 12)   # one unit ahead, along a's x axis
+    /// array([1., 0., 1., 0.])
     #[pyo3(signature = (other, jacobians=false))]
     fn between<'py>(
         slf: &Bound<'py, Self>,
@@ -534,7 +664,62 @@ impl Element {
         Element::pair_op(slf, other, jacobians, "between")
     }
 
-    /// `self ⊖ other`; see the Python class for the documentation.
+    /// `τ = self ⊖ other`: the tangent vector from `other` to `self`.
+    ///
+    /// `side="right"`: `τ = Log(other⁻¹ ∘ self)` (in `other`'s local frame);
+    /// `side="left"`: `τ = Log(self ∘ other⁻¹)` (in the global frame). Either
+    /// way `other.plus(self.minus(other, side), side)` equals `self`. The right
+    /// minus is `Log` of `other.between(self)`, with its accuracy for SE(n);
+    /// `Log` is the principal value (see `log`).
+    ///
+    /// Parameters
+    /// ----------
+    /// other : element of the same class
+    ///     Its batch shape broadcasts with `self.shape`.
+    /// side : {"right", "left"}, default "right"
+    ///     Which minus.
+    /// jacobians : bool, default False
+    ///     Also return the Jacobians with respect to `self` and `other`.
+    ///
+    /// Returns
+    /// -------
+    /// tau : ndarray, shape `batch + (dof,)`
+    ///     `batch = np.broadcast_shapes(self.shape, other.shape)`; SE(n) tangents
+    ///     are `[ρ, φ]`, translation part first.
+    /// J_self, J_other : ndarray, shape `batch + (dof, dof)`
+    ///     Only with `jacobians=True`. Right minus (eqs. 181–182):
+    ///     `J_self = J_r⁻¹(τ)`, `J_other = −J_l⁻¹(τ)`. Left minus:
+    ///     `J_self = J_r⁻¹(τ) Ad(other)`, `J_other = −J_self`.
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     `other` is not an element of the same group.
+    /// ValueError
+    ///     `side` is neither "right" nor "left", or the batch shapes do not
+    ///     broadcast.
+    ///
+    /// Notes
+    /// -----
+    /// dtype: float32 operands give float32, float64 operands float64; a float32
+    /// element with a float64 one is promoted to float64 first (renormalized in
+    /// float64), so the result is float64, at float64 accuracy.
+    ///
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SO3
+    /// >>> a, b = SO3.rz(0.75), SO3.rz(0.25)
+    /// >>> a.minus(b)
+    /// array([0. , 0. , 0.5])
+    /// >>> bool(b.plus(a.minus(b, side="left"), side="left").isclose(a))
+    /// True
     #[pyo3(signature = (other, side="right", jacobians=false))]
     fn minus<'py>(
         slf: &Bound<'py, Self>,
@@ -573,7 +758,61 @@ impl Element {
         }
     }
 
-    /// `self ⊕ tangent`; see the Python class for the documentation.
+    /// `Y = self ⊕ τ`: the element reached from `self` along the tangent `τ`.
+    ///
+    /// `side="right"`: `Y = self ∘ Exp(τ)` (`τ` in `self`'s local frame);
+    /// `side="left"`: `Y = Exp(τ) ∘ self` (`τ` in the global frame). The inverse
+    /// of `minus` on the same side.
+    ///
+    /// Parameters
+    /// ----------
+    /// tangent : array_like, shape `(..., dof)`
+    ///     Tangent vectors (SE(n): `[ρ, φ]`, translation part first); their batch
+    ///     shape broadcasts with `self.shape`.
+    /// side : {"right", "left"}, default "right"
+    ///     Which plus.
+    /// jacobians : bool, default False
+    ///     Also return the Jacobians with respect to `self` and `tangent`.
+    ///
+    /// Returns
+    /// -------
+    /// Y : element of the same class
+    ///     Batch shape `np.broadcast_shapes(self.shape, tangent.shape[:-1])`.
+    /// J_self, J_tangent : ndarray, shape `Y.shape + (dof, dof)`
+    ///     Only with `jacobians=True`. Right plus (eqs. 179–180):
+    ///     `J_self = Ad(Exp(τ))⁻¹ = Ad(Exp(−τ))`, `J_tangent = J_r(τ)`. Left plus
+    ///     (right perturbations of `self` and `Y`): `J_self = I`, as a read-only
+    ///     view of one shared identity (zero strides over the batch axes, as
+    ///     `np.broadcast_to(np.eye(dof), shape)`; `np.array(J_self)` gives a
+    ///     writeable copy), and `J_tangent = Ad(Y⁻¹) J_l(τ)`.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     `side` is neither "right" nor "left"; `tangent` has the wrong trailing
+    ///     shape or a NaN or infinite entry (the message names its index); the
+    ///     batch shapes do not broadcast.
+    ///
+    /// Notes
+    /// -----
+    /// dtype: a float32 element with float32 tangents gives float32, float64 with
+    /// float64 gives float64; mixed float32/float64 operands are promoted to
+    /// float64 first (a float32 element renormalized in float64), so the result is
+    /// float64, at float64 accuracy; lists and integer arrays become float64.
+    ///
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SO3
+    /// >>> y = SO3.rz(0.25).plus([0.0, 0.0, 0.5])
+    /// >>> y.log()
+    /// array([0.  , 0.  , 0.75])
     #[pyo3(signature = (tangent, side="right", jacobians=false))]
     fn plus<'py>(
         slf: &Bound<'py, Self>,
@@ -620,7 +859,39 @@ impl Element {
         }
     }
 
-    /// The group inverse (with `jacobians=True`: `(X⁻¹, −Ad(X))`).
+    /// The group inverse `X⁻¹` (`X @ X.inverse()` is the identity); alias `inv`.
+    ///
+    /// Per group: SO3 the conjugate quaternion `[−x, −y, −z, w]`; SO2
+    /// `[cos θ, −sin θ]`; SE3, SE2 `(R, t)⁻¹ = (Rᵀ, −Rᵀ t)`.
+    ///
+    /// Parameters
+    /// ----------
+    /// jacobians : bool, default False
+    ///     Also return the Jacobian with respect to `self`.
+    ///
+    /// Returns
+    /// -------
+    /// Xinv : element of the same class
+    ///     The same batch shape and dtype as `self`.
+    /// J : ndarray, shape `self.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: `−Ad(X)` (eq. 62).
+    ///
+    /// Notes
+    /// -----
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from liekit import SO3
+    /// >>> x = SO3.rz(0.5)
+    /// >>> float(x.inverse().log()[2])
+    /// -0.5
+    /// >>> bool((x @ x.inverse()).isclose(SO3.identity()))
+    /// True
     #[pyo3(signature = (jacobians=false))]
     fn inverse<'py>(slf: &Bound<'py, Self>, jacobians: bool) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
@@ -652,8 +923,54 @@ impl Element {
         }
     }
 
-    /// The logarithm map: tangent vectors `(..., dof)` (principal value);
-    /// with `jacobians=True`, `(τ, J_r⁻¹(τ))`; `out`: an array to write into.
+    /// The logarithm map `τ = Log(X)`: tangent vectors, the principal value.
+    ///
+    /// Per group:
+    ///
+    /// SO3: the rotation vector `ω = θ u` with `θ = 2 atan2(‖v‖, |w|) ∈ [0, π]`
+    /// and `ω = sign(w) θ v / ‖v‖` for the quaternion `[v, w]` (a series for
+    /// small `‖v‖`; not the arccos of the trace, which loses accuracy near 0 and
+    /// π). At exactly π both `±π u` are correct; the sign of the stored
+    /// quaternion picks one.
+    /// SO2: `θ = atan2(sin θ, cos θ) ∈ (−π, π]`.
+    /// SE3, SE2: `τ = [ρ, φ]` (translation part first) with `φ = Log(R)` and
+    /// `ρ = V(φ)⁻¹ t`; SE3 `V⁻¹ = I − ½[φ]× + D[φ]×²`,
+    /// `D = (1 − (θ/2) cot(θ/2))/θ²`; SE2 `V⁻¹ = [[α, β], [−β, α]]`,
+    /// `α = (θ/2) cot(θ/2)`, `β = θ/2` (Solà et al., App. C, D; the
+    /// coefficients are evaluated without cancellation, see docs/groups.md).
+    ///
+    /// Parameters
+    /// ----------
+    /// jacobians : bool, default False
+    ///     Also return the Jacobian `J_r⁻¹(τ)`.
+    /// out : ndarray, optional
+    ///     A writeable, C-contiguous, aligned array of shape
+    ///     `self.shape + (dof,)` and the element's dtype to write `τ` into (it is
+    ///     returned). Not with `jacobians=True`.
+    ///
+    /// Returns
+    /// -------
+    /// tau : ndarray, shape `self.shape + (dof,)`
+    ///     In the element's dtype.
+    /// J : ndarray, shape `self.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: `J_r⁻¹(τ)` (eq. 71),
+    ///     `Log(X ∘ Exp(δ)) ≈ τ + J_r⁻¹(τ) δ` (SO3: eq. 144,
+    ///     `I + ½[ω]× + D[ω]×²`). Finite for every principal value.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     `out` together with `jacobians=True`, or an `out` of the wrong shape,
+    ///     dtype or layout.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from liekit import SO3
+    /// >>> SO3.rx(0.5).log()
+    /// array([0.5, 0. , 0. ])
+    /// >>> tau, j = SO3.rx(0.5).log(jacobians=True)
+    /// >>> j.shape
+    /// (3, 3)
     #[pyo3(signature = (jacobians=false, out=None))]
     fn log<'py>(
         slf: &Bound<'py, Self>,
@@ -694,7 +1011,37 @@ impl Element {
         })
     }
 
-    /// Matrix representations `(..., n, n)`; `out`: an array to fill.
+    /// The matrix representations, shape `self.shape + (n, n)`, `n = matrix_dim`.
+    ///
+    /// Per group: SO3 the rotation matrix
+    /// `R = ((w² − ‖v‖²) I + 2vvᵀ + 2w[v]×)/‖q‖²` of the quaternion `q = [v, w]`
+    /// (3×3); SO2 `[[cos θ, −sin θ], [sin θ, cos θ]]`; SE3, SE2 the homogeneous
+    /// matrix `[[R, t], [0, 1]]` (4×4, 3×3). `G.from_matrix` is the inverse.
+    ///
+    /// Parameters
+    /// ----------
+    /// out : ndarray, optional
+    ///     A writeable, C-contiguous, aligned array of shape
+    ///     `self.shape + (n, n)` and the element's dtype to fill (it is returned).
+    ///
+    /// Returns
+    /// -------
+    /// ndarray, shape `self.shape + (n, n)`
+    ///     In the element's dtype; a fresh array unless `out` is given.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     An `out` of the wrong shape, dtype or layout.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SE2
+    /// >>> SE2.from_xy_theta(1.0, 2.0, np.pi / 2).as_matrix().round(12)
+    /// array([[ 0., -1.,  1.],
+    ///        [ 1.,  0.,  2.],
+    ///        [ 0.,  0.,  1.]])
     #[pyo3(signature = (out=None))]
     fn as_matrix<'py>(
         slf: &Bound<'py, Self>,
@@ -718,7 +1065,25 @@ impl Element {
         })
     }
 
-    /// The adjoint matrices `Ad(X)` `(..., dof, dof)`.
+    /// The adjoint matrices `Ad(X)`, shape `self.shape + (dof, dof)`.
+    ///
+    /// `Ad(X)` maps tangents at `X` to tangents at the identity:
+    /// `X ∘ Exp(τ) = Exp(Ad(X) τ) ∘ X` (Solà et al. 2018, Sec. III). Per group:
+    /// SO3 `R`; SE3 `[[R, [t]×R], [0, R]]`; SO2 `[[1]]`; SE2
+    /// `[[R, −[1]× t], [0, 1]]` with `[1]× = [[0, −1], [1, 0]]`.
+    ///
+    /// Returns
+    /// -------
+    /// ndarray, shape `self.shape + (dof, dof)`
+    ///     In the element's dtype; a fresh, writeable array.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SO3
+    /// >>> r = SO3.rz(0.5)
+    /// >>> bool(np.allclose(r.adjoint(), r.as_matrix()))   # SO3: Ad(R) = R
+    /// True
     fn adjoint<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
         let g = gid_of(slf);
@@ -734,9 +1099,62 @@ impl Element {
         })
     }
 
-    /// The group action on points `(..., point_dim)`, broadcast; with
-    /// `jacobians=True`, `(p', J_self, J_point)`; `out`: an array to write
-    /// into (it may be `points` itself).
+    /// The group action on points: `R p` (SO3, SO2) or `R p + t` (SE3, SE2); alias `apply`.
+    ///
+    /// `(a @ b).act(p) == a.act(b.act(p))`.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape `(..., point_dim)`
+    ///     Their batch shape broadcasts with `self.shape`.
+    /// jacobians : bool, default False
+    ///     Also return the Jacobians with respect to `self` and the points.
+    /// out : ndarray, optional
+    ///     A writeable, C-contiguous, aligned array of the result's shape and
+    ///     dtype to write into (it is returned). It may be `points` itself, for
+    ///     an in-place update (then no broadcasting of the points); it may not
+    ///     otherwise overlap them. Not with `jacobians=True`.
+    ///
+    /// Returns
+    /// -------
+    /// moved : ndarray, shape `batch + (point_dim,)`
+    ///     `batch = np.broadcast_shapes(self.shape, points.shape[:-1])`.
+    /// J_self : ndarray, shape `batch + (point_dim, dof)`
+    ///     Only with `jacobians=True`, for a right perturbation of the element:
+    ///     SO3 `−R[p]×`; SE3 `[R, −R[p]×]`; SO2 `R[1]× p`; SE2 `[R, R[1]× p]`,
+    ///     `[1]× = [[0, −1], [1, 0]]`.
+    /// J_points : ndarray, shape `batch + (point_dim, point_dim)`
+    ///     Only with `jacobians=True`: `R`.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     The points have the wrong trailing shape; the batch shapes do not
+    ///     broadcast; `out` together with `jacobians=True`, or an `out` of the
+    ///     wrong shape, dtype or layout, or overlapping the points.
+    ///
+    /// Notes
+    /// -----
+    /// dtype: NumPy's promotion of the element's and the points' dtypes (float32
+    /// elements with float32 points give float32; integer points become
+    /// float64); mixed float32/float64 is computed in float64.
+    ///
+    /// Jacobians are right Jacobians (Solà, Deray, Atchuthan 2018, "A micro Lie
+    /// theory for state estimation in robotics", arXiv:1812.01537, eq. 41): `J`
+    /// of `f` at `X` satisfies `f(X ∘ Exp(δ)) ≈ f(X) ∘ Exp(J δ)` (`f(X) + J δ`
+    /// for vector-valued `f`). They run in the core's fused kernels, one pass
+    /// for the value and its Jacobians.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SE2
+    /// >>> x = SE2.from_xy_theta(1.0, 2.0, np.pi / 2)
+    /// >>> x.act([1.0, 0.0])
+    /// array([1., 3.])
+    /// >>> p, j_x, j_p = x.act(np.zeros((4, 2)), jacobians=True)
+    /// >>> p.shape, j_x.shape, j_p.shape
+    /// ((4, 2), (4, 2, 3), (4, 2, 2))
     #[pyo3(signature = (points, jacobians=false, out=None))]
     fn act<'py>(
         slf: &Bound<'py, Self>,
@@ -783,8 +1201,55 @@ impl Element {
         })
     }
 
-    /// The exponential map: tangent vectors `(..., dof)` → elements; with
-    /// `jacobians=True`, `(X, J_r(τ))`.
+    /// The exponential map `X = Exp(τ)`: elements from tangent vectors (a classmethod).
+    ///
+    /// Per group:
+    ///
+    /// SO3: the rotation vector `ω = θ u` gives the quaternion
+    /// `[sin(θ/2) u, cos(θ/2)]` (Rodrigues; as `from_rotvec`), exact at θ = 0.
+    /// SO2: `[cos θ, sin θ]`.
+    /// SE3, SE2: `τ = [ρ, φ]` (translation part first) gives
+    /// `(Exp(φ), V(φ) ρ)`; SE3 `V = I + B[φ]× + C[φ]×²`,
+    /// `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`; SE2 `V = [[A, −B], [B, A]]`,
+    /// `A = sin θ/θ`, `B = (1 − cos θ)/θ` (Solà et al., App. C, D; the
+    /// coefficients are evaluated without cancellation, see docs/groups.md).
+    ///
+    /// Parameters
+    /// ----------
+    /// tangent : array_like, shape `(..., dof)`
+    ///     Tangent vectors.
+    /// jacobians : bool, default False
+    ///     Also return the Jacobian `J_r(τ)`.
+    ///
+    /// Returns
+    /// -------
+    /// X : element of the class
+    ///     Batch shape `tangent.shape[:-1]`, the tangent's dtype.
+    /// J : ndarray, shape `X.shape + (dof, dof)`
+    ///     Only with `jacobians=True`: the right Jacobian `J_r(τ)` (eq. 69),
+    ///     `Exp(τ + δ) ≈ Exp(τ) ∘ Exp(J_r(τ) δ)` (SO3: eq. 143,
+    ///     `I − B[ω]× + C[ω]×²`).
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     `tangent` has the wrong trailing shape, or a NaN or infinite entry
+    ///     (the message names its index).
+    ///
+    /// Notes
+    /// -----
+    /// dtype: float32 tangents give float32 elements, float64 float64; integers
+    /// become float64.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from liekit import SO3
+    /// >>> SO3.exp([0.0, 0.0, np.pi / 2]).as_quat()
+    /// array([0.        , 0.        , 0.70710678, 0.70710678])
+    /// >>> x, j = SO3.exp(np.zeros((5, 3)), jacobians=True)
+    /// >>> x.shape, j.shape
+    /// ((5,), (5, 3, 3))
     #[classmethod]
     #[pyo3(signature = (tangent, jacobians=false))]
     fn exp<'py>(
