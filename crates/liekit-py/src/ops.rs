@@ -7,10 +7,14 @@
 //! from the trait's constants; nothing is typed per group.
 //!
 //! Adding an operation to every group: write it in the core (`LieGroup` or
-//! its provided methods), write its generic kernel here (usually one line
-//! calling [`un`], [`bin`], [`un_multi`] or [`bin_multi`]), add one line to
-//! the [`ops!`] table at the bottom, and its Python method with its docstring.
-//! `tests/test_core_table.py` checks `_core.pyi` against [`OPERATIONS`].
+//! its provided methods), write its generic kernel here (usually one call of
+//! [`un`], [`bin`], [`un_multi`] or [`bin_multi`]), add one line to the
+//! [`ops!`] table at the bottom, its stub to `python/liekit/_core.pyi`
+//! (`tests/test_package.py` checks the stubs against [`OPERATIONS`]), and its
+//! Python method with its docstring (or an `Element` method, in
+//! `element.rs`, for a one-element fast path). Adding a group: one [`group!`]
+//! line and one arm of [`with_group!`]. The full recipe, with the reference
+//! and accuracy rows and the finite-difference tests, is `docs/extending.md`.
 
 use crate::{bad, freeze, new_out, out_array, out_slice, run, Float, Input};
 use liekit::batch::{self, Multi};
