@@ -140,8 +140,11 @@ class LieGroup(_core.Element):
     :meth:`act`, :meth:`as_matrix` and :meth:`adjoint`, for one element
     (float64 or float32) without Python code, for batches through the core's
     batch kernels, with ``jacobians=True`` through the core's fused
-    Jacobian kernels. Only input that needs coercion comes back to Python
-    (:func:`_coerced`).
+    Jacobian kernels (identity Jacobians are one shared read-only view).
+    Only input that needs coercion comes back to Python (:func:`_coerced`).
+    Their docstrings are the doc comments of
+    ``crates/liekit-py/src/element.rs``; ``inv`` and ``apply`` are the same
+    methods as ``inverse`` and ``act``.
 
     Every operation broadcasts batch shapes with NumPy's rules; mixed
     float32/float64 operands are promoted to float64 first.

@@ -83,11 +83,12 @@ class SO3(LieGroup, group="SO3"):
     ``(a @ b).act(v) == a.act(b.act(v))``. Binary operations broadcast the batch
     shapes with NumPy's rules.
 
-    ``@``, ``inverse``, ``log``, ``as_matrix``, ``act``, ``exp`` and
-    ``from_quat`` run in compiled code without a Python frame for one element
-    and for batches, float64 and float32 alike; Python code runs only to
-    coerce other input, for options such as Jacobians or ``scalar_first``,
-    and to report errors.
+    ``@``, ``compose``, ``between``, ``minus``, ``plus``, ``inverse``,
+    ``log``, ``exp``, ``act``, ``as_matrix``, ``adjoint`` (with or without
+    ``jacobians=True``) and ``from_quat`` run in compiled code without a
+    Python frame for one element and for batches, float64 and float32 alike;
+    Python code runs only to coerce other input, for options such as
+    ``scalar_first``, and to report errors.
 
     Build one with a constructor (:meth:`from_quat`, :meth:`from_matrix`,
     :meth:`exp`, :meth:`from_euler`, :meth:`rx`, :meth:`random`, …);

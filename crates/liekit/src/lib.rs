@@ -11,17 +11,22 @@
 //!
 //! | module | contents |
 //! |---|---|
-//! | [`lie`] | the [`LieGroup`] trait; derived operations (plus, minus, between) and the operations with their Jacobians (`compose_jac`, …) |
+//! | [`lie`] | the [`LieGroup`] trait: the minimum a group supplies, the operations derived from it once (plus, minus, between, left Jacobians) and every operation with its Jacobians (`inverse_jac`, `exp_jac`, `log_jac`, `compose_jac`, `between_jac`, `plus_right_jac`, `plus_left_jac`, `minus_right_jac`, `minus_left_jac`, `act_jac`), each with its formula |
 //! | [`so2`] | SO(2): [`So2`] |
-//! | [`se`] | SE(n) written once over its rotation group: [`se::Se`], [`se::SeRotation`] |
+//! | [`so3`] | SO(3): exp, log, hat, vee, its Jacobians, elemental rotations, [`So3`] |
+//! | [`se`] | SE(n) written once over its rotation group: [`se::Se`] (exp, log, compose, between, minus, adjoint, Jacobians) and the blocks a rotation group supplies, [`se::SeRotation`] |
 //! | [`se2`] | SE(2) = `Se<So2>`: the blocks SO(2) supplies (V, V⁻¹, Jacobian blocks) |
-//! | [`so3`] | SO(3): exp, log, hat, vee, elemental rotations, [`So3`] |
-//! | [`se3`] | SE(3) = `Se<So3>`: the blocks SO(3) supplies (V, V⁻¹, Barfoot's Q) |
+//! | [`se3`] | SE(3) = `Se<So3>`: the blocks SO(3) supplies (V, V⁻¹, Barfoot's Q and its inverse block) |
 //! | [`quat`] | quaternion product, rotation of points, quaternion ↔ matrix |
 //! | [`euler`] | Euler angles, all 24 conventions |
 //! | [`series`] | small-angle series and their thresholds per float type |
-//! | [`batch`] | broadcasting kernels over flat buffers |
+//! | [`batch`] | broadcasting kernels over flat buffers, with one output (`map_arrays`, `zip_arrays`) or several (`map_multi`, `zip_multi`: an operation with its Jacobians, fused) |
 //! | [`real`] | the [`Real`] scalar trait and an overflow-safe norm |
+//! | [`mat`] | 3×3 matrix helpers |
+//!
+//! The Python bindings (`crates/liekit-py`) bind each operation once for
+//! every group; `docs/extending.md` is the recipe for adding an operation or
+//! a group.
 //!
 //! ```
 //! use liekit::{LieGroup, So3};
