@@ -416,7 +416,8 @@ impl<T: Real> SeRotation for So3<T> {
     #[inline(always)]
     fn exp_jr(rho: &[T; 3], phi: &[T; 3]) -> (Self, [T; 3], ([T; 9], [T; 9], [T; 9])) {
         let theta = norm(phi);
-        if theta > series::large_angle() || !(max_abs3(rho) <= T::SQRT_MAX) {
+        let m = max_abs3(rho);
+        if theta > series::large_angle() || m.is_nan() || m > T::SQRT_MAX {
             return (
                 <So3<T> as LieGroup>::exp(phi),
                 v_times(phi, rho),
