@@ -65,22 +65,31 @@ pub trait SeRotation: LieGroup {
     /// `M(p)` (`n × dof`) with `φ^ p = M(p) φ`.
     fn generator(p: &Self::Point) -> Self::ActJacobian;
     /// `(Exp(φ), V(φ) ρ, jr_blocks(ρ, φ))`: the exponential with its right
-    /// Jacobian, sharing what they can (the default computes each).
+    /// Jacobian, sharing what they can (the default computes each); with
+    /// `left`, the blocks of the left Jacobian `J_l(τ) = J_r(−τ)`.
     #[allow(clippy::type_complexity)]
     #[inline]
     fn exp_jr(
         rho: &Self::Point,
         phi: &Self::Tangent,
+        left: bool,
     ) -> (
         Self,
         Self::Point,
         (Self::PointJacobian, Self::ActJacobian, Self::Jacobian),
     ) {
-        (
-            Self::exp(phi),
-            Self::v_times(phi, rho),
-            Self::jr_blocks(rho, phi),
-        )
+        let blocks = if left {
+            Self::jr_blocks(&crate::lie::negated(rho), &crate::lie::negated(phi))
+        } else {
+            Self::jr_blocks(rho, phi)
+        };
+        (Self::exp(phi), Self::v_times(phi, rho), blocks)
+    }
+    /// `(Log(R), V(φ)⁻¹ t)`: SE(n)'s `Log`; the default computes `V⁻¹` from `φ`.
+    #[inline]
+    fn log_v_inv(&self, t: &Self::Point) -> (Self::Tangent, Self::Point) {
+        let phi = self.log();
+        (phi, Self::v_inv_times(&phi, t))
     }
     /// [`jr_inv_blocks`](SeRotation::jr_inv_blocks) at `(ρ, φ)` and at
     /// `(−ρ, −φ)` (the inverse right and left Jacobians), sharing what they
@@ -256,8 +265,8 @@ impl<R: SeRotation> LieGroup for Se<R> {
     }
     #[inline]
     fn log(&self) -> R::SeTangent {
-        let phi = self.r.log();
-        Self::join(&R::v_inv_times(&phi, &self.t), &phi)
+        let (phi, rho) = self.r.log_v_inv(&self.t);
+        Self::join(&rho, &phi)
     }
     #[inline]
     fn compose(&self, other: &Self) -> Self {
@@ -489,7 +498,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     #[inline]
     fn exp_jac(tau: &R::SeTangent) -> (Self, R::SeJacobian) {
         let (rho, phi) = Self::split(tau);
-        let (r, t, blocks) = R::exp_jr(&rho, &phi);
+        let (r, t, blocks) = R::exp_jr(&rho, &phi, false);
         (Se { r, t }, assemble::<R>(blocks))
     }
     /// `(X ∘ Exp(τ), Ad(Exp(τ))⁻¹, J_r(τ))`, the exponential and its
@@ -497,9 +506,19 @@ impl<R: SeRotation> LieGroup for Se<R> {
     #[inline]
     fn plus_right_jac(&self, tau: &R::SeTangent) -> (Self, R::SeJacobian, R::SeJacobian) {
         let (rho, phi) = Self::split(tau);
-        let (r, t, blocks) = R::exp_jr(&rho, &phi);
+        let (r, t, blocks) = R::exp_jr(&rho, &phi, false);
         let e = Se { r, t };
         (self.compose(&e), e.adjoint_inv(), assemble::<R>(blocks))
+    }
+    /// `(Exp(τ) ∘ X, I, Ad(Y⁻¹) J_l(τ))`, the exponential and `J_l` from
+    /// [`SeRotation::exp_jr`].
+    #[inline]
+    fn plus_left_jac(&self, tau: &R::SeTangent) -> (Self, R::SeJacobian, R::SeJacobian) {
+        let (rho, phi) = Self::split(tau);
+        let (r, t, blocks) = R::exp_jr(&rho, &phi, true);
+        let y = Se { r, t }.compose(self);
+        let j = Self::jac_mul(&y.adjoint_inv(), &assemble::<R>(blocks));
+        (y, crate::lie::identity_jacobian::<Self>(), j)
     }
     /// `(J_r⁻¹(τ), J_l⁻¹(τ) = J_r⁻¹(−τ))` from
     /// [`SeRotation::jr_inv_blocks_pair`].

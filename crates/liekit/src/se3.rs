@@ -103,12 +103,17 @@ fn v_times_large<T: Real>(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
 /// where its exact value does.
 #[inline(always)]
 pub fn v_inv_times<T: Real>(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
+    v_inv_times_with(phi, t, series::inv_left_jacobian_coeff(norm(phi)))
+}
+
+/// [`v_inv_times`] for the coefficient `D` of `φ` given (from
+/// [`so3::log_with_inv_coeff`] in `Log`).
+#[inline(always)]
+pub fn v_inv_times_with<T: Real>(phi: &[T; 3], t: &[T; 3], d: T) -> [T; 3] {
     if !max_abs3(t).is_finite() {
         return v_inv_times_infinite(phi, t);
     }
     let (t, s) = descale(t);
-    let theta = norm(phi);
-    let d = series::inv_left_jacobian_coeff(theta);
     let u = cross(phi, &t);
     let w = cross(phi, &u);
     let y = [
@@ -411,26 +416,50 @@ impl<T: Real> SeRotation for So3<T> {
         let ji = flat3(&so3::right_jacobian_inv(phi));
         (ji, flat3(&inv_q_block(rho, phi)), ji)
     }
-    /// `Exp(φ)`, `V(φ) ρ` and the right Jacobian's blocks with `θ` and the
-    /// coefficients `B, C` computed once (the same bits as the three calls).
+    /// `Exp(φ)`, `V(φ) ρ` and the right (or left) Jacobian's blocks with `θ`
+    /// and the coefficients `B, C` computed once (the same bits as separate
+    /// calls; the left Jacobian's `J_r(−φ) = J_r(φ)ᵀ` and `Q(ρ, φ)`).
     #[inline(always)]
-    fn exp_jr(rho: &[T; 3], phi: &[T; 3]) -> (Self, [T; 3], ([T; 9], [T; 9], [T; 9])) {
+    fn exp_jr(rho: &[T; 3], phi: &[T; 3], left: bool) -> (Self, [T; 3], ([T; 9], [T; 9], [T; 9])) {
         let theta = norm(phi);
         let m = max_abs3(rho);
+        let exp = <So3<T> as LieGroup>::exp(phi);
         if theta > series::large_angle() || m.is_nan() || m > T::SQRT_MAX {
-            return (
-                <So3<T> as LieGroup>::exp(phi),
-                v_times(phi, rho),
-                Self::jr_blocks(rho, phi),
-            );
+            let blocks = if left {
+                Self::jr_blocks(&negated(rho), &negated(phi))
+            } else {
+                Self::jr_blocks(rho, phi)
+            };
+            return (exp, v_times(phi, rho), blocks);
         }
         let (b, c) = so3::v_coeffs(theta);
         let t = v_times_with(phi, rho, b, c);
-        let jr = flat3(&so3::right_jacobian_with(phi, b, c));
+        let jr = so3::right_jacobian_with(phi, b, c);
         let e = series::cos_remainder_over_4(theta);
         let h = series::se3_q_coeff(theta);
+        if left {
+            let jl = [
+                [jr[0][0], jr[1][0], jr[2][0]],
+                [jr[0][1], jr[1][1], jr[2][1]],
+                [jr[0][2], jr[1][2], jr[2][2]],
+            ];
+            let q = q_entries(rho, phi, c, e, h);
+            let jl = flat3(&jl);
+            return (exp, t, (jl, flat3(&q), jl));
+        }
         let q = q_entries(&negated(rho), &negated(phi), c, e, h);
-        (<So3<T> as LieGroup>::exp(phi), t, (jr, flat3(&q), jr))
+        let jr = flat3(&jr);
+        (exp, t, (jr, flat3(&q), jr))
+    }
+    /// `(Log(R), V(φ)⁻¹ t)` with `V⁻¹`'s coefficient from the quaternion
+    /// ([`so3::log_with_inv_coeff`]): no sine calls.
+    #[inline(always)]
+    fn log_v_inv(&self, t: &[T; 3]) -> ([T; 3], [T; 3]) {
+        let (phi, d) = so3::log_with_inv_coeff(&self.quat());
+        if norm(&phi) > series::large_angle() {
+            return (phi, v_inv_times(&phi, t));
+        }
+        (phi, v_inv_times_with(&phi, t, d))
     }
     /// Both inverse Jacobians' blocks with the coefficients `D`, `γ` (even in
     /// θ) computed once: `J_r⁻¹(−φ) = J_r⁻¹(φ)ᵀ` and the top-right blocks at

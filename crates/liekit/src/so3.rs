@@ -64,6 +64,28 @@ pub fn log<T: Real>(q: &Quat<T>) -> [T; 3] {
     [f * v[0], f * v[1], f * v[2]]
 }
 
+/// `(ω, D)`: `ω = Log(q)` and the coefficient `D = (1 − x cot x)/θ²`
+/// (`x = θ/2`) of `[ω]×²` in `J_r⁻¹(ω)` and SE(3)'s `V(ω)⁻¹`, taken from the
+/// quaternion instead of two sines: `sin x = ‖v‖/‖q‖`, `cos x = |w|/‖q‖`,
+/// `sin(x/2) = sin x / √(2(1 + cos x))` (no cancellation), in the
+/// cancellation-free form of [`series::inv_left_jacobian_coeff`], whose
+/// series serves θ below `EPSILON^(1/4)`.
+#[inline(always)]
+pub fn log_with_inv_coeff<T: Real>(q: &Quat<T>) -> ([T; 3], T) {
+    let w = log(q);
+    let theta = norm(&w);
+    if theta < T::EPS_POW_QUARTER || theta > series::large_angle() {
+        return (w, series::inv_left_jacobian_coeff(theta));
+    }
+    let r = norm(q);
+    let s = norm(&[q[0], q[1], q[2]]) / r;
+    let c = q[3].abs() / r;
+    let sh = s / (T::TWO * (T::ONE + c)).sqrt();
+    let x = theta * T::HALF;
+    let num = T::TWO * x * sh * sh - x * x * x * series::x_minus_sin_over_cube(x);
+    (w, num / (s * theta * theta))
+}
+
 /// Rotation angle `θ = 2 atan2(‖v‖, |w|) ∈ [0, π]` of a unit quaternion.
 #[inline(always)]
 pub fn magnitude<T: Real>(q: &Quat<T>) -> T {
@@ -431,27 +453,14 @@ impl<T: Real> LieGroup for So3<T> {
     fn right_jacobian_inv(tau: &[T; 3]) -> [T; 9] {
         flat3(&right_jacobian_inv(tau))
     }
-    /// `(ω, J_r⁻¹(ω))` with `ω = Log(q)`: the coefficient
-    /// `D = (1 − x cot x)/θ²` (`x = θ/2`) of `J_r⁻¹ = I + ½[ω]× + D[ω]×²` from
-    /// the quaternion instead of two sines: `sin x = ‖v‖/‖q‖`,
-    /// `cos x = |w|/‖q‖` and `sin(x/2) = sin x / √(2(1 + cos x))` (no
-    /// cancellation), in the same cancellation-free form as
-    /// [`series::inv_left_jacobian_coeff`], whose series serves small θ.
+    /// `(ω, J_r⁻¹(ω))` with `ω = Log(q)`, `J_r⁻¹ = I + ½[ω]× + D[ω]×²`, the
+    /// coefficient `D` from the quaternion ([`log_with_inv_coeff`]).
     #[inline]
     fn log_jac(&self) -> ([T; 3], [T; 9]) {
-        let w = log(&self.q);
-        let theta = norm(&w);
-        if theta < T::EPS_POW_QUARTER || theta > series::large_angle() {
+        let (w, d) = log_with_inv_coeff(&self.q);
+        if norm(&w) > series::large_angle() {
             return (w, flat3(&right_jacobian_inv(&w)));
         }
-        let q = &self.q;
-        let r = norm(q);
-        let s = norm(&[q[0], q[1], q[2]]) / r;
-        let c = q[3].abs() / r;
-        let sh = s / (T::TWO * (T::ONE + c)).sqrt();
-        let x = theta * T::HALF;
-        let num = T::TWO * x * sh * sh - x * x * x * series::x_minus_sin_over_cube(x);
-        let d = num / (s * theta * theta);
         let k = hat(&w);
         let k2 = mul3(&k, &k);
         (
