@@ -322,13 +322,8 @@ class LieGroup(_core.Element):
 
         __rmul__ = __mul__
 
-        # (hidden from type checkers, which see the compiled ``__rmatmul__``
-        # taking an element of the same class: ``array @ G`` is reported)
-        def __rmatmul__(self, other):
-            raise TypeError(
-                f"array @ {type(self).__name__}: '@' composes group elements; "
-                "transform points with element.act(points)"
-            )
+        # ``array @ G`` is answered by the compiled ``__rmatmul__`` (a Python
+        # one here would replace the compiled ``@`` slot by a slower generic one)
 
     @classmethod
     def ad(cls, tangent: ArrayLike) -> _FloatArray:

@@ -158,11 +158,64 @@ fn vector(x: &Bound<'_, PyAny>, n: usize, finite: bool) -> Option<One> {
         }
         Some(v)
     }
+    if let Some(r) = vector_exact(x, n, finite) {
+        return r;
+    }
     if let Ok(a) = x.cast::<PyArray1<f64>>() {
         return read(a, n, finite).map(|v| (v, false));
     }
     let a = x.cast::<PyArray1<f32>>().ok()?;
     read(a, n, finite).map(|v| (v, true))
+}
+
+/// [`vector`] for an object whose type is exactly `numpy.ndarray` (the
+/// parameter arrays liekit makes, and most user arrays), read through the
+/// array struct: no subtype walk or dtype object comparison (≈ 250
+/// instructions per element operation before). `None` for any other type,
+/// which then takes the general path.
+#[inline]
+fn vector_exact(x: &Bound<'_, PyAny>, n: usize, finite: bool) -> Option<Option<One>> {
+    use numpy::npyffi;
+    let py = x.py();
+    // SAFETY: the type pointer is compared before the object is read as an
+    // ndarray; the fields read are those of every NumPy version's array and
+    // descriptor structs, with the GIL held.
+    unsafe {
+        let ptr = x.as_ptr();
+        let nd_type = npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type);
+        if pyo3::ffi::Py_TYPE(ptr) != nd_type {
+            return None;
+        }
+        let a = &(*(ptr as *mut npyffi::PyArrayObject)).fields;
+        let want = npyffi::NPY_ARRAY_C_CONTIGUOUS | npyffi::NPY_ARRAY_ALIGNED;
+        if n == 0 || a.nd != 1 || *a.dimensions != n as npyffi::npy_intp || a.flags & want != want {
+            return Some(None);
+        }
+        let d = &(*a.descr).fields;
+        if d.byteorder == b'>' as std::os::raw::c_char {
+            return Some(None);
+        }
+        let mut v = [0.0; MAXP];
+        let f32 = match d.type_num {
+            t if t == npyffi::NPY_TYPES::NPY_DOUBLE as std::os::raw::c_int => {
+                let s = std::slice::from_raw_parts(a.data as *const f64, n);
+                v[..n].copy_from_slice(s);
+                false
+            }
+            t if t == npyffi::NPY_TYPES::NPY_FLOAT as std::os::raw::c_int => {
+                let s = std::slice::from_raw_parts(a.data as *const f32, n);
+                for (d, &x) in v.iter_mut().zip(s) {
+                    *d = x.into();
+                }
+                true
+            }
+            _ => return Some(None),
+        };
+        if finite && !v.iter().all(|x| x.is_finite()) {
+            return Some(None);
+        }
+        Some(Some((v, f32)))
+    }
 }
 
 /// The parameters of `obj` if it is a single float64 or float32 element of
@@ -180,13 +233,20 @@ fn single(obj: &Bound<'_, Element>, gid: u8) -> Option<One> {
 /// A new, empty instance of the (Python) subclass `t`, made by the base's
 /// `tp_new` directly (without `type.__call__` and `__init__`).
 fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
-    let py = t.py();
     if !t.is_subclass_of::<Element>()? {
         return Err(pyo3::exceptions::PyTypeError::new_err(format!(
             "{} is not a liekit group class",
             t.name()?
         )));
     }
+    new_of_subclass(t)
+}
+
+/// [`new_of`] for a class known to be `Element` or a subclass of it (the
+/// class of an element, or the class a classmethod of `Element` was called
+/// on): no subtype check.
+fn new_of_subclass<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
+    let py = t.py();
     // SAFETY: `tp_new` of `Element` (a pyo3 class) accepts any subtype of it
     // (checked above) and the (ignored) empty argument tuple; the result is an
     // owned reference.
@@ -205,12 +265,13 @@ fn new_of<'py>(t: &Bound<'py, PyType>) -> PyResult<Bound<'py, Element>> {
             new(t.as_ptr().cast(), args.as_ptr(), std::ptr::null_mut()),
         )?
     };
-    Ok(obj.cast_into::<Element>()?)
+    // SAFETY: made by Element's tp_new for a subclass of Element.
+    Ok(unsafe { obj.cast_into_unchecked::<Element>() })
 }
 
 /// A new element of class `t` and group `gid` holding `p` inline.
 fn new_inline<'py>(t: &Bound<'py, PyType>, gid: u8, (p, f32): One) -> PyResult<Bound<'py, PyAny>> {
-    let obj = new_of(t)?;
+    let obj = new_of_subclass(t)?;
     {
         let mut e = obj.borrow_mut();
         e.inline_gid = gid;
@@ -326,7 +387,7 @@ fn new_with_array<'py>(
     t: &Bound<'py, PyType>,
     q: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let obj = new_of(t)?;
+    let obj = new_of_subclass(t)?;
     obj.borrow_mut().arr = Some(q.unbind());
     Ok(obj.into_any())
 }
@@ -365,6 +426,13 @@ fn same_group<'py>(
             .map(|n| n.to_string())
             .unwrap_or_default()
     };
+    if other.get_type_ptr() == slf.get_type_ptr() {
+        // the same class: an Element subclass (the common case, no subtype walk)
+        if gid_of(slf) != NONE {
+            // SAFETY: `other` has the type of `slf`, a subclass of Element.
+            return Ok(unsafe { other.cast_unchecked::<Element>() }.clone());
+        }
+    }
     match other.cast::<Element>() {
         Ok(o) if gid_of(o) == gid_of(slf) && gid_of(slf) != NONE => Ok(o.clone()),
         _ => Err(PyTypeError::new_err(format!(
@@ -432,6 +500,10 @@ pub(crate) fn from_params_one<'py>(
         return Ok(None);
     };
     let r = with_one!(f32, g, G => from_params_of::<G>(&p, f32), else None);
+    if r.is_some() && !cls.is_subclass_of::<Element>()? {
+        // a class with a `_gid` attribute that is not a group class
+        return Err(no_group());
+    }
     r.map(|r| new_inline(cls, g, r)).transpose()
 }
 
@@ -521,7 +593,7 @@ impl Element {
         other: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        if other.cast::<Element>().is_err() {
+        if other.get_type_ptr() != slf.get_type_ptr() && other.cast::<Element>().is_err() {
             let arraylike = other.cast::<numpy::PyUntypedArray>().is_ok()
                 || other.cast::<pyo3::types::PyList>().is_ok()
                 || other.cast::<PyTuple>().is_ok();
@@ -534,6 +606,23 @@ impl Element {
             return Ok(py.NotImplemented().into_bound(py));
         }
         Element::compose(slf, other, false)
+    }
+
+    /// `array @ element`: a `TypeError` that says what to use (`@` composes
+    /// elements; `element.act(points)` transforms points). Defined here, not
+    /// in Python, so the subclasses keep the compiled `@` slot.
+    fn __rmatmul__<'py>(
+        slf: &Bound<'py, Self>,
+        other: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        if other.cast::<Element>().is_err() {
+            let n = slf.get_type().name()?;
+            return Err(PyTypeError::new_err(format!(
+                "array @ {n}: '@' composes group elements; transform points with element.act(points)"
+            )));
+        }
+        Ok(py.NotImplemented().into_bound(py))
     }
 
     /// Group product `Z = self ∘ other` (`other` applied first); also `self @ other`.
