@@ -91,6 +91,22 @@ pub trait SeRotation: LieGroup {
         let phi = self.log();
         (phi, Self::v_inv_times(&phi, t))
     }
+    /// `(φ, ρ, jr_inv_blocks(ρ, φ))`: SE(n)'s `Log` with its inverse right
+    /// Jacobian, sharing what they can (the default computes each).
+    #[allow(clippy::type_complexity)]
+    #[inline]
+    fn log_jr_inv(
+        &self,
+        t: &Self::Point,
+    ) -> (
+        Self::Tangent,
+        Self::Point,
+        (Self::PointJacobian, Self::ActJacobian, Self::Jacobian),
+    ) {
+        let (phi, rho) = self.log_v_inv(t);
+        let blocks = Self::jr_inv_blocks(&rho, &phi);
+        (phi, rho, blocks)
+    }
     /// [`jr_inv_blocks`](SeRotation::jr_inv_blocks) at `(ρ, φ)` and at
     /// `(−ρ, −φ)` (the inverse right and left Jacobians), sharing what they
     /// can: the default computes both.
@@ -493,6 +509,12 @@ impl<R: SeRotation> LieGroup for Se<R> {
     fn right_jacobian_inv(tau: &R::SeTangent) -> R::SeJacobian {
         let (rho, phi) = Self::split(tau);
         assemble::<R>(R::jr_inv_blocks(&rho, &phi))
+    }
+    /// `(Log(X), J_r⁻¹)` from [`SeRotation::log_jr_inv`].
+    #[inline]
+    fn log_jac(&self) -> (R::SeTangent, R::SeJacobian) {
+        let (phi, rho, blocks) = self.r.log_jr_inv(&self.t);
+        (Self::join(&rho, &phi), assemble::<R>(blocks))
     }
     /// `(Exp(τ), J_r(τ))` from [`SeRotation::exp_jr`].
     #[inline]

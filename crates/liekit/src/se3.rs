@@ -461,6 +461,32 @@ impl<T: Real> SeRotation for So3<T> {
         }
         (phi, v_inv_times_with(&phi, t, d))
     }
+    /// `Log` with its inverse right Jacobian, the coefficient `D` from the
+    /// quaternion once ([`so3::log_with_inv_coeff`]) for `V⁻¹`, `J_r⁻¹(φ)`
+    /// and the top-right block.
+    #[inline(always)]
+    fn log_jr_inv(&self, t: &[T; 3]) -> ([T; 3], [T; 3], ([T; 9], [T; 9], [T; 9])) {
+        let (phi, d) = so3::log_with_inv_coeff(&self.quat());
+        let theta = norm(&phi);
+        let rho = v_inv_times_with(&phi, t, d);
+        let m = max_abs3(&rho);
+        if theta > series::large_angle() || !m.is_finite() {
+            let rho = v_inv_times(&phi, t);
+            return (phi, rho, Self::jr_inv_blocks(&rho, &phi));
+        }
+        let k = hat(&phi);
+        let k2 = mul3(&k, &k);
+        let ji = flat3(&crate::mat::lincomb3(&[
+            (T::ONE, &crate::mat::eye3()),
+            (T::HALF, &k),
+            (d, &k2),
+        ]));
+        let (r, s) = descale(&rho);
+        let g = series::se3_inv_q_coeff(theta);
+        let b = inv_q_entries(&r, &phi, d, g);
+        let b = if s == T::ONE { b } else { scale3(&b, s) };
+        (phi, rho, (ji, flat3(&b), ji))
+    }
     /// Both inverse Jacobians' blocks with the coefficients `D`, `γ` (even in
     /// θ) computed once: `J_r⁻¹(−φ) = J_r⁻¹(φ)ᵀ` and the top-right blocks at
     /// `(±ρ, ±φ)` (the same bits as two separate calls).
