@@ -32,6 +32,12 @@ CASES = [
     ("act", "a.act(p)"),
     ("as_matrix", "a.as_matrix()"),
     ("from_params", "G.from_params(q)"),
+    ("from_matrix", "G.from_matrix(m)"),
+    ("from_euler (SO3)", "G.from_euler('xyz', e)"),
+    ("as_euler (SO3)", "a.as_euler('xyz')"),
+    ("as_quat (SO3)", "a.as_quat()"),
+    ("right_jacobian", "G.right_jacobian(v)"),
+    ("adjoint", "a.adjoint()"),
     ("compose J", "a.compose(b, jacobians=True)"),
     ("between J", "a.between(b, jacobians=True)"),
     ("minus J", "a.minus(b, jacobians=True)"),
@@ -56,7 +62,9 @@ a, b = G.random(shape, rng=rng), G.random(shape, rng=rng)
 v = rng.normal(size=shape + (G.dof,)) * 0.5
 p = rng.normal(size=shape + (G.point_dim,))
 q = np.array(a.params)
-ns = dict(G=G, a=a, b=b, v=v, p=p, q=q)
+m = a.as_matrix()
+e = rng.uniform(-1.0, 1.0, size=shape + (3,))
+ns = dict(G=G, a=a, b=b, v=v, p=p, q=q, m=m, e=e)
 number = 20000 if n == 0 else max(3, 200000 // n)
 out = {}
 for label, stmt in cases:

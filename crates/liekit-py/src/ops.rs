@@ -445,6 +445,7 @@ where
         &z.p,
         None,
         Some(singular(tn)),
+        #[inline(always)]
         |t| G::exp(t).params(),
     )
     .map(freeze)
@@ -473,9 +474,17 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Tangent, false>(py, x, names(gid).0, &z.p, &z.d, out, None, |p| {
-        el::<G>(p).log()
-    })
+    un::<G::Scalar, G::Params, G::Tangent, false>(
+        py,
+        x,
+        names(gid).0,
+        &z.p,
+        &z.d,
+        out,
+        None,
+        #[inline(always)]
+        |p| el::<G>(p).log(),
+    )
     .map(|a| a.into_any())
 }
 
@@ -484,9 +493,17 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Params, true>(py, x, names(gid).0, &z.p, &z.p, None, None, |p| {
-        el::<G>(p).inverse().params()
-    })
+    un::<G::Scalar, G::Params, G::Params, true>(
+        py,
+        x,
+        names(gid).0,
+        &z.p,
+        &z.p,
+        None,
+        None,
+        #[inline(always)]
+        |p| el::<G>(p).inverse().params(),
+    )
     .map(freeze)
 }
 
@@ -500,9 +517,17 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Matrix, false>(py, x, names(gid).0, &z.p, &z.mm, out, None, |p| {
-        el::<G>(p).to_matrix()
-    })
+    un::<G::Scalar, G::Params, G::Matrix, false>(
+        py,
+        x,
+        names(gid).0,
+        &z.p,
+        &z.mm,
+        out,
+        None,
+        #[inline(always)]
+        |p| el::<G>(p).to_matrix(),
+    )
     .map(|a| a.into_any())
 }
 
@@ -511,7 +536,7 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Jacobian, true>(
+    un::<G::Scalar, G::Params, G::Jacobian, false>(
         py,
         x,
         names(gid).0,
@@ -519,6 +544,7 @@ where
         &z.dd,
         None,
         None,
+        // not forced inline: measured slower (the 36-entry result)
         |p| el::<G>(p).adjoint(),
     )
     .map(|a| a.into_any())
@@ -628,7 +654,15 @@ where
 {
     let pn = names(gid).0;
     let z = dims::<G>();
-    construct::<G, G::Params>(py, x, pn, singular(pn), &z.p, |p| G::from_params(p))
+    construct::<G, G::Params>(
+        py,
+        x,
+        pn,
+        singular(pn),
+        &z.p,
+        #[inline(always)]
+        |p| G::from_params(p),
+    )
 }
 
 fn from_matrix_k<'py, G: LieGroup>(
@@ -642,9 +676,15 @@ where
 {
     let z = dims::<G>();
     if assume_valid {
-        construct::<G, G::Matrix>(py, m, "matrices", "matrix", &z.mm, |m| {
-            Ok(G::from_matrix_unchecked(m))
-        })
+        construct::<G, G::Matrix>(
+            py,
+            m,
+            "matrices",
+            "matrix",
+            &z.mm,
+            #[inline(always)]
+            |m| Ok(G::from_matrix_unchecked(m)),
+        )
     } else {
         construct::<G, G::Matrix>(py, m, "matrices", "matrix", &z.mm, G::from_matrix)
     }
@@ -667,9 +707,12 @@ where
     let o = out_slice(&out);
     let data = inp.data();
     run(py, inp.len(), || {
-        batch::try_map_arrays::<G::Scalar, A, G::Params, true>(data, o, |m| {
-            f(m).map(|g| g.params())
-        })
+        batch::try_map_arrays::<G::Scalar, A, G::Params, true>(
+            data,
+            o,
+            #[inline(always)]
+            |m| f(m).map(|g| g.params()),
+        )
     })
     .map_err(|e| bad(name, inp.batch, e))?;
     Ok(freeze(out))
@@ -696,6 +739,7 @@ where
         out_tail,
         None,
         None,
+        #[inline(always)]
         |x, y| f(&el::<G>(x), &el::<G>(y)),
     )
 }
@@ -709,7 +753,16 @@ fn compose_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair::<G, G::Params>(py, gid, a, b, &[G::PARAMS], |x, y| x.compose(y).params()).map(freeze)
+    pair::<G, G::Params>(
+        py,
+        gid,
+        a,
+        b,
+        &[G::PARAMS],
+        #[inline(always)]
+        |x, y| x.compose(y).params(),
+    )
+    .map(freeze)
 }
 
 fn between_k<'py, G: LieGroup>(
@@ -721,7 +774,16 @@ fn between_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair::<G, G::Params>(py, gid, a, b, &[G::PARAMS], |x, y| x.between(y).params()).map(freeze)
+    pair::<G, G::Params>(
+        py,
+        gid,
+        a,
+        b,
+        &[G::PARAMS],
+        #[inline(always)]
+        |x, y| x.between(y).params(),
+    )
+    .map(freeze)
 }
 
 fn minus_k<'py, G: LieGroup>(
@@ -734,13 +796,21 @@ fn minus_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair::<G, G::Tangent>(py, gid, a, b, &[G::DOF], |x, y| {
-        if left {
-            x.minus_left(y)
-        } else {
-            x.minus_right(y)
-        }
-    })
+    pair::<G, G::Tangent>(
+        py,
+        gid,
+        a,
+        b,
+        &[G::DOF],
+        #[inline(always)]
+        |x, y| {
+            if left {
+                x.minus_left(y)
+            } else {
+                x.minus_right(y)
+            }
+        },
+    )
     .map(|a| a.into_any())
 }
 
@@ -763,6 +833,7 @@ where
         &z.p,
         None,
         Some(singular(tn)),
+        #[inline(always)]
         |p, t| {
             let g = el::<G>(p);
             if left {
@@ -794,6 +865,7 @@ where
         &z.n,
         out,
         None,
+        #[inline(always)]
         |q, v| el::<G>(q).act(v),
     )
     .map(|a| a.into_any())
@@ -813,6 +885,7 @@ where
         &[&z.p, &z.dd],
         true,
         Some(singular(tn)),
+        #[inline(always)]
         |t| {
             let (x, j) = G::exp_jac(t);
             (x.params(), j)
@@ -831,6 +904,7 @@ where
         &[&z.d, &z.dd],
         false,
         None,
+        #[inline(always)]
         |p| el::<G>(p).log_jac(),
     )
 }
@@ -846,6 +920,7 @@ where
         &[&z.p, &z.dd],
         true,
         None,
+        #[inline(always)]
         |p| {
             let (y, j) = el::<G>(p).inverse_jac();
             (y.params(), j)
@@ -874,6 +949,7 @@ where
         &[value_tail, &z.dd, &z.dd],
         freeze_first,
         None,
+        #[inline(always)]
         |x, y| f(&el::<G>(x), &el::<G>(y)),
     )
 }
@@ -900,6 +976,7 @@ where
         &[&z.p, &z.dd],
         true,
         None,
+        #[inline(always)]
         |x, y| {
             let (v, j) = f(&el::<G>(x), &el::<G>(y));
             (v.params(), j)
@@ -917,10 +994,17 @@ fn compose_jac_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair_jac_eye::<G>(py, gid, a, b, |x, y| {
-        let (z, ja, _) = x.compose_jac(y);
-        (z, ja)
-    })
+    pair_jac_eye::<G>(
+        py,
+        gid,
+        a,
+        b,
+        #[inline(always)]
+        |x, y| {
+            let (z, ja, _) = x.compose_jac(y);
+            (z, ja)
+        },
+    )
 }
 
 fn between_jac_k<'py, G: LieGroup>(
@@ -932,10 +1016,17 @@ fn between_jac_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair_jac_eye::<G>(py, gid, a, b, |x, y| {
-        let (z, ja, _) = x.between_jac(y);
-        (z, ja)
-    })
+    pair_jac_eye::<G>(
+        py,
+        gid,
+        a,
+        b,
+        #[inline(always)]
+        |x, y| {
+            let (z, ja, _) = x.between_jac(y);
+            (z, ja)
+        },
+    )
 }
 
 fn minus_jac_k<'py, G: LieGroup>(
@@ -948,13 +1039,22 @@ fn minus_jac_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair_jac::<G, G::Tangent>(py, gid, a, b, &[G::DOF], false, |x, y| {
-        if left {
-            x.minus_left_jac(y)
-        } else {
-            x.minus_right_jac(y)
-        }
-    })
+    pair_jac::<G, G::Tangent>(
+        py,
+        gid,
+        a,
+        b,
+        &[G::DOF],
+        false,
+        #[inline(always)]
+        |x, y| {
+            if left {
+                x.minus_left_jac(y)
+            } else {
+                x.minus_right_jac(y)
+            }
+        },
+    )
 }
 
 fn plus_jac_k<'py, G: LieGroup>(
@@ -978,6 +1078,7 @@ where
             &[&z.p, &z.dd],
             true,
             Some(singular(tn)),
+            #[inline(always)]
             |p, t| {
                 let (y, _, jt) = el::<G>(p).plus_left_jac(t);
                 (y.params(), jt)
@@ -992,6 +1093,7 @@ where
         &[&z.p, &z.dd, &z.dd],
         true,
         Some(singular(tn)),
+        #[inline(always)]
         |p, t| {
             let (y, jx, jt) = el::<G>(p).plus_right_jac(t);
             (y.params(), jx, jt)
@@ -1016,6 +1118,7 @@ where
         &[&z.n, &z.nd, &z.nn],
         false,
         None,
+        #[inline(always)]
         |q, v| el::<G>(q).act_jac(v),
     )
 }

@@ -107,6 +107,20 @@ pub trait SeRotation: LieGroup {
         let blocks = Self::jr_inv_blocks(&rho, &phi);
         (phi, rho, blocks)
     }
+    /// The rotation's matrix, its adjoint `Ad_R` and the adjoint's top-right
+    /// block `−M(t) Ad_R` of SE(n) at this rotation and the translation `t`
+    /// (SO(3) forms `[t]× R` from the one matrix).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn adjoint_blocks(&self, t: &Self::Point) -> (Self::Matrix, Self::ActJacobian, Self::Jacobian) {
+        let ad_r = self.adjoint();
+        let m = crate::lie::negated(&Self::generator(t));
+        (
+            self.to_matrix(),
+            rect_mul::<Self>(&m, &ad_r, |a, b| a * b),
+            ad_r,
+        )
+    }
     /// [`jr_inv_blocks`](SeRotation::jr_inv_blocks) at `(ρ, φ)` and at
     /// `(−ρ, −φ)` (the inverse right and left Jacobians), sharing what they
     /// can: the default computes both.
@@ -196,8 +210,11 @@ fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
 /// `out` at (`r0`, `c0`).
 #[inline(always)]
 fn put<T: Real>(out: &mut [T], n: usize, r0: usize, c0: usize, block: &[T], cols: usize) {
-    for (i, row) in block.chunks_exact(cols).enumerate() {
-        copy(&mut out[(r0 + i) * n + c0..(r0 + i) * n + c0 + cols], row);
+    let rows = block.len() / cols;
+    for i in 0..rows {
+        for j in 0..cols {
+            out[(r0 + i) * n + c0 + j] = block[i * cols + j];
+        }
     }
 }
 
@@ -214,7 +231,6 @@ fn assemble<R: SeRotation>(
     put(o, n + d, n, n, c.as_ref(), d);
     out
 }
-
 impl<R: SeRotation> Se<R> {
     #[inline(always)]
     fn split(tau: &R::SeTangent) -> (R::Point, R::Tangent) {
@@ -264,7 +280,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     const MATRIX_DIM: usize = R::POINT_DIM + 1;
     const POINT_DIM: usize = R::POINT_DIM;
 
-    #[inline]
+    #[inline(always)]
     fn identity() -> Self {
         Se {
             r: R::identity(),
@@ -284,14 +300,14 @@ impl<R: SeRotation> LieGroup for Se<R> {
         let (phi, rho) = self.r.log_v_inv(&self.t);
         Self::join(&rho, &phi)
     }
-    #[inline]
+    #[inline(always)]
     fn compose(&self, other: &Self) -> Self {
         Se {
             r: self.r.compose(&other.r),
             t: add(&self.t, &self.r.act(&other.t), R::Scalar::ONE),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn inverse(&self) -> Self {
         let ri = self.r.inverse();
         Se {
@@ -299,7 +315,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
             t: crate::lie::negated(&ri.act(&self.t)),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn act(&self, p: &R::Point) -> R::Point {
         add(&self.r.act(p), &self.t, R::Scalar::ONE)
     }
@@ -310,7 +326,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     ///
     /// Where `t_Y − t_X` overflows (translations near the float maximum of
     /// opposite signs), the unfused `X⁻¹ ∘ Y`, whose terms stay finite.
-    #[inline]
+    #[inline(always)]
     fn between(&self, other: &Self) -> Self {
         let ri = self.r.inverse();
         let d = add(&other.t, &self.t, -R::Scalar::ONE);
@@ -348,7 +364,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
         }
         other.between(self).log()
     }
-    #[inline]
+    #[inline(always)]
     fn params(&self) -> R::SeParams {
         let (r, t) = (self.r.params(), self.t);
         R::SeParams::from_fn(|i| {
@@ -359,7 +375,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
             }
         })
     }
-    #[inline]
+    #[inline(always)]
     fn from_params_unchecked(p: &R::SeParams) -> Self {
         let s = p.as_ref();
         Se {
@@ -379,7 +395,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
             t: R::Point::copy_from(&s[R::PARAMS..]),
         })
     }
-    #[inline]
+    #[inline(always)]
     fn to_matrix(&self) -> R::SeMatrix {
         Self::homogeneous(&self.r.to_matrix(), &self.t, R::Scalar::ONE)
     }
@@ -415,23 +431,18 @@ impl<R: SeRotation> LieGroup for Se<R> {
     }
     /// `Ad = [[R, −M(t) Ad_R], [0, Ad_R]]` (Solà et al., App. C, D: SE(3)
     /// `[[R, [t]× R], [0, R]]`, SE(2) `[[R, −[1]× t], [0, 1]]`).
-    #[inline]
+    #[inline(always)]
     fn adjoint(&self) -> R::SeJacobian {
-        let ad_r = self.r.adjoint();
-        let m = crate::lie::negated(&R::generator(&self.t));
-        let top = if self.t.as_ref().iter().all(|x| x.is_finite()) {
-            rect_mul::<R>(&m, &ad_r, |a, b| a * b)
-        } else {
-            // an overflowed translation: zero factors contribute zero
-            rect_mul::<R>(&m, &ad_r, crate::real::mul0)
-        };
-        let rm = self.r.to_matrix();
+        if !self.t.as_ref().iter().all(|x| x.is_finite()) {
+            return self.adjoint_overflowed();
+        }
+        let (rm, top, ad_r) = self.r.adjoint_blocks(&self.t);
         assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
     }
     /// `Ad(X⁻¹) = [[R⁻¹, R⁻¹ M(t)], [0, Ad_R⁻¹]]`, from `X` directly (the
     /// top-right block of `Ad` at `(R⁻¹, −R⁻¹t)` is `M(R⁻¹t) Ad_{R⁻¹} = R⁻¹ M(t)`
     /// by the equivariance `M(R p) = R M(p) Ad_R⁻¹`): no rotated translation.
-    #[inline]
+    #[inline(always)]
     fn adjoint_inv(&self) -> R::SeJacobian {
         let ri = self.r.inverse();
         let rm = ri.to_matrix();
@@ -564,6 +575,16 @@ impl<R: SeRotation> LieGroup for Se<R> {
 }
 
 impl<R: SeRotation> Se<R> {
+    /// [`adjoint`](LieGroup::adjoint) of an element whose translation
+    /// overflowed to `±∞`: zero factors contribute exactly zero (no `∞ · 0`).
+    #[cold]
+    fn adjoint_overflowed(&self) -> R::SeJacobian {
+        let ad_r = self.r.adjoint();
+        let m = crate::lie::negated(&R::generator(&self.t));
+        let top = rect_mul::<R>(&m, &ad_r, crate::real::mul0);
+        let rm = self.r.to_matrix();
+        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad_r))
+    }
     /// The same rotation with half the translation (exact: a power of two).
     #[inline(always)]
     fn halved(&self) -> Self {

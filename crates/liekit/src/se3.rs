@@ -505,6 +505,13 @@ impl<T: Real> SeRotation for So3<T> {
         let (ji, jt) = (flat3(&ji), flat3(&jt));
         ((ji, flat3(&b1), ji), (jt, flat3(&b2), jt))
     }
+    /// `(R, [t]× R, R)`: `Ad(R) = R` and `−M(t) = [t]×`, from one matrix.
+    #[inline(always)]
+    fn adjoint_blocks(&self, t: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
+        let r = self.matrix();
+        let m = flat3(&r);
+        (m, flat3(&mul3(&hat(t), &r)), m)
+    }
     /// `M(p) = −[p]×` (`φ × p = −[p]× φ`).
     #[inline(always)]
     fn generator(p: &[T; 3]) -> [T; 9] {

@@ -382,27 +382,27 @@ impl<T: Real> LieGroup for So3<T> {
     fn log(&self) -> [T; 3] {
         log(&self.q)
     }
-    #[inline]
+    #[inline(always)]
     fn compose(&self, other: &Self) -> Self {
         So3 {
             q: quat::compose(&self.q, &other.q),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn inverse(&self) -> Self {
         So3 {
             q: quat::conj(&self.q),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn act(&self, p: &[T; 3]) -> [T; 3] {
         quat::rotate(&self.q, p)
     }
-    #[inline]
+    #[inline(always)]
     fn params(&self) -> [T; 4] {
         self.q
     }
-    #[inline]
+    #[inline(always)]
     fn from_params_unchecked(p: &[T; 4]) -> Self {
         So3 { q: *p }
     }
@@ -413,7 +413,7 @@ impl<T: Real> LieGroup for So3<T> {
         }
         quat::normalize(p).map(|q| So3 { q }).ok_or("has zero norm")
     }
-    #[inline]
+    #[inline(always)]
     fn to_matrix(&self) -> [T; 9] {
         flat(&quat::to_matrix(&self.q))
     }
@@ -436,7 +436,7 @@ impl<T: Real> LieGroup for So3<T> {
         vee(&nested(m))
     }
     /// `Ad(R) = R`.
-    #[inline]
+    #[inline(always)]
     fn adjoint(&self) -> [T; 9] {
         self.to_matrix()
     }
