@@ -83,6 +83,16 @@ def call(fn: Callable[..., _T], name: str, *arrays: Any) -> _T:
     return fn(*_coerce(name, arrays))
 
 
+def call_gid(fn: Callable[..., _T], gid: int, name: str, *arrays: Any) -> _T:
+    """:func:`call` of a table operation ``fn(gid, *arrays)`` (no wrapper
+    function in between: one Python frame less per call)."""
+    try:
+        return fn(gid, *arrays)
+    except TypeError:
+        pass
+    return fn(gid, *_coerce(name, arrays))
+
+
 def _coerce(name: str, arrays: Sequence[Any]) -> list[np.ndarray]:
     arrs = [as_float_array(a, name) for a in arrays]
     dt = result_dtype(*[a.dtype for a in arrs])
@@ -203,7 +213,7 @@ class LieGroup(_core.Element):
         if r is not None:
             return r
         gid = cls._gid
-        return wrap(cls, call(lambda p: _core.from_params(gid, p), cls._param_name, params))
+        return wrap(cls, call_gid(_core.from_params, gid, cls._param_name, params))
 
     @classmethod
     def from_matrix(cls, matrix: ArrayLike, assume_valid: bool = False) -> Self:
@@ -330,7 +340,7 @@ class LieGroup(_core.Element):
         """The small adjoint ``ad(τ)`` ``(..., dof, dof)``: ``ad(a) @ b`` is the Lie
         bracket ``[a, b]``. SO3: ``[ω]×``; SE3: ``[[[φ]×, [ρ]×], [0, [φ]×]]``."""
         gid = cls._gid
-        return call(lambda v: _core.ad(gid, v), "tangent vectors", tangent)
+        return call_gid(_core.ad, gid, "tangent vectors", tangent)
 
     @classmethod
     def right_jacobian(cls, tangent: ArrayLike) -> _FloatArray:
@@ -339,14 +349,14 @@ class LieGroup(_core.Element):
         ``I − (1 − cos θ)/θ² [τ]× + (θ − sin θ)/θ³ [τ]×²``, coefficients exact to
         rounding at every θ (series where the closed forms cancel)."""
         gid = cls._gid
-        return call(lambda v: _core.right_jacobian(gid, v), "tangent vectors", tangent)
+        return call_gid(_core.right_jacobian, gid, "tangent vectors", tangent)
 
     @classmethod
     def left_jacobian(cls, tangent: ArrayLike) -> _FloatArray:
         """The left Jacobian ``J_l(τ) = J_r(−τ)``:
         ``Exp(τ + δ) ≈ Exp(J_l(τ) δ) ∘ Exp(τ)`` (SE3's ``V`` for SO3)."""
         gid = cls._gid
-        return call(lambda v: _core.left_jacobian(gid, v), "tangent vectors", tangent)
+        return call_gid(_core.left_jacobian, gid, "tangent vectors", tangent)
 
     @classmethod
     def right_jacobian_inv(cls, tangent: ArrayLike) -> _FloatArray:
@@ -355,13 +365,13 @@ class LieGroup(_core.Element):
         rotation angle θ < 2π (so for every principal log); at θ = 2π, where
         ``J_r`` is singular, the entries are huge or infinite, never NaN."""
         gid = cls._gid
-        return call(lambda v: _core.right_jacobian_inv(gid, v), "tangent vectors", tangent)
+        return call_gid(_core.right_jacobian_inv, gid, "tangent vectors", tangent)
 
     @classmethod
     def left_jacobian_inv(cls, tangent: ArrayLike) -> _FloatArray:
         """The inverse left Jacobian ``J_l⁻¹(τ) = J_r⁻¹(−τ)``."""
         gid = cls._gid
-        return call(lambda v: _core.left_jacobian_inv(gid, v), "tangent vectors", tangent)
+        return call_gid(_core.left_jacobian_inv, gid, "tangent vectors", tangent)
 
     def isclose(self, other: Self, atol: float | None = None) -> np.bool_ | NDArray[np.bool_]:
         """Whether ``‖Log(self⁻¹ ∘ other)‖ ≤ atol`` for each element.
@@ -382,7 +392,7 @@ class LieGroup(_core.Element):
         """Lie algebra matrices ``(..., n, n)`` of tangent vectors ``(..., dof)``
         (NaN or infinite entries raise, as for every function of tangents)."""
         gid = cls._gid
-        return call(lambda v: _core.hat(gid, v), "vectors", tangent)
+        return call_gid(_core.hat, gid, "vectors", tangent)
 
     @classmethod
     def vee(cls, matrix: ArrayLike) -> _FloatArray:
@@ -390,7 +400,7 @@ class LieGroup(_core.Element):
         the inverse of :meth:`hat` (for non-algebra input, of its algebra part);
         NaN or infinite entries raise."""
         gid = cls._gid
-        return call(lambda m: _core.vee(gid, m), "matrices", matrix)
+        return call_gid(_core.vee, gid, "matrices", matrix)
 
     # --------------------------------------------------------- batch handling
 
