@@ -67,6 +67,11 @@ e = rng.uniform(-1.0, 1.0, size=shape + (3,))
 ns = dict(G=G, a=a, b=b, v=v, p=p, q=q, m=m, e=e)
 number = 20000 if n == 0 else max(3, 200000 // n)
 out = {}
+for _label, stmt in cases:  # warm the allocator and caches first
+    try:
+        exec(stmt, ns)
+    except Exception:
+        pass
 for label, stmt in cases:
     try:
         runs = timeit.repeat(stmt, number=number, repeat=5, globals=ns)

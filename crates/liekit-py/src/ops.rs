@@ -445,7 +445,7 @@ where
         &z.p,
         None,
         Some(singular(tn)),
-        #[inline(always)]
+        // (inlining left to the compiler: forcing it measured no faster)
         |t| G::exp(t).params(),
     )
     .map(freeze)
@@ -887,7 +887,7 @@ where
         &z.n,
         out,
         None,
-        #[inline(always)]
+        // (inlining left to the compiler: forcing it measured no faster)
         |q, v| el::<G>(q).act(v),
     )
     .map(|a| a.into_any())
@@ -926,7 +926,7 @@ where
         &[&z.d, &z.dd],
         false,
         None,
-        #[inline(always)]
+        // (inlining left to the compiler: forcing it measured no faster)
         |p| el::<G>(p).log_jac(),
     )
 }
@@ -1140,7 +1140,7 @@ where
         &[&z.n, &z.nd, &z.nn],
         false,
         None,
-        #[inline(always)]
+        // (inlining left to the compiler: forcing it measured no faster)
         |q, v| el::<G>(q).act_jac(v),
     )
 }
