@@ -31,3 +31,10 @@ def test_bench_quick_runs_every_operation(capsys):
 def test_percall_quick_runs(capsys):
     load("percall").main(["--quick"])
     assert "a @ b" in capsys.readouterr().out
+
+
+def test_jacobians_quick_runs(capsys):
+    load("jacobians").main(["--quick"])
+    out = capsys.readouterr().out
+    for row in ["| SO3 | compose |", "| SE3 | minus (left) |", "np.multiply(x, y)"]:
+        assert row in out
