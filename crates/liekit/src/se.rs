@@ -107,6 +107,19 @@ pub trait SeRotation: LieGroup {
         let blocks = Self::jr_inv_blocks(&rho, &phi);
         (phi, rho, blocks)
     }
+    /// The blocks `(R⁻¹, R⁻¹ M(t), Ad_R⁻¹)` of `Ad(X⁻¹)` for `X = (R, t)`
+    /// (see `Se::adjoint_inv`); SO(3) forms them from one matrix.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn adjoint_inv_blocks(
+        &self,
+        t: &Self::Point,
+    ) -> (Self::Matrix, Self::ActJacobian, Self::Jacobian) {
+        let ri = self.inverse();
+        let rm = ri.to_matrix();
+        let m = Self::generator(t);
+        (rm, point_mul::<Self>(&rm, &m, |a, b| a * b), ri.adjoint())
+    }
     /// The rotation's matrix, its adjoint `Ad_R` and the adjoint's top-right
     /// block `−M(t) Ad_R` of SE(n) at this rotation and the translation `t`
     /// (SO(3) forms `[t]× R` from the one matrix).
@@ -444,30 +457,11 @@ impl<R: SeRotation> LieGroup for Se<R> {
     /// by the equivariance `M(R p) = R M(p) Ad_R⁻¹`): no rotated translation.
     #[inline(always)]
     fn adjoint_inv(&self) -> R::SeJacobian {
-        let ri = self.r.inverse();
-        let rm = ri.to_matrix();
-        let m = R::generator(&self.t);
-        let n = R::POINT_DIM;
-        let d = R::DOF;
-        let finite = self.t.as_ref().iter().all(|x| x.is_finite());
-        let mul = |a: R::Scalar, b: R::Scalar| {
-            if finite {
-                a * b
-            } else {
-                crate::real::mul0(a, b)
-            }
-        };
-        let mut top = R::ActJacobian::zeroed();
-        for i in 0..n {
-            for j in 0..d {
-                let mut s = mul(rm.as_ref()[i * n], m.as_ref()[j]);
-                for k in 1..n {
-                    s += mul(rm.as_ref()[i * n + k], m.as_ref()[k * d + j]);
-                }
-                top.as_mut()[i * d + j] = s;
-            }
+        if !self.t.as_ref().iter().all(|x| x.is_finite()) {
+            return self.adjoint_inv_overflowed();
         }
-        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ri.adjoint()))
+        let (rm, top, ad) = self.r.adjoint_inv_blocks(&self.t);
+        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ad))
     }
     /// `[[A₁, B₁], [0, C₁]] [[A₂, B₂], [0, C₂]] = [[A₁A₂, A₁B₂ + B₁C₂], [0, C₁C₂]]`:
     /// adjoints and Jacobians of SE(n) are block upper triangular, so the
@@ -527,6 +521,19 @@ impl<R: SeRotation> LieGroup for Se<R> {
         let (phi, rho, blocks) = self.r.log_jr_inv(&self.t);
         (Self::join(&rho, &phi), assemble::<R>(blocks))
     }
+    /// `(Z, −Ad(Z⁻¹), I)` for `Z = X⁻¹ Y`, with `Z⁻¹ = Y⁻¹ X` formed from the
+    /// inputs (the fused [`between`](LieGroup::between) again), so the
+    /// Jacobian does not wait for `Z`.
+    #[inline]
+    fn between_jac(&self, other: &Self) -> (Self, R::SeJacobian, R::SeJacobian) {
+        let z = self.between(other);
+        let zi = other.between(self);
+        (
+            z,
+            crate::lie::negated(&zi.adjoint()),
+            crate::lie::identity_jacobian::<Self>(),
+        )
+    }
     /// `(Exp(τ), J_r(τ))` from [`SeRotation::exp_jr`].
     #[inline]
     fn exp_jac(tau: &R::SeTangent) -> (Self, R::SeJacobian) {
@@ -575,6 +582,16 @@ impl<R: SeRotation> LieGroup for Se<R> {
 }
 
 impl<R: SeRotation> Se<R> {
+    /// [`adjoint_inv`](LieGroup::adjoint_inv) of an element whose
+    /// translation overflowed to `±∞`: zero factors contribute exactly zero.
+    #[cold]
+    fn adjoint_inv_overflowed(&self) -> R::SeJacobian {
+        let ri = self.r.inverse();
+        let rm = ri.to_matrix();
+        let m = R::generator(&self.t);
+        let top = point_mul::<R>(&rm, &m, crate::real::mul0);
+        assemble::<R>((R::PointJacobian::copy_from(rm.as_ref()), top, ri.adjoint()))
+    }
     /// [`adjoint`](LieGroup::adjoint) of an element whose translation
     /// overflowed to `±∞`: zero factors contribute exactly zero (no `∞ · 0`).
     #[cold]
@@ -618,6 +635,28 @@ impl<R: SeRotation> Se<R> {
         o[(n + 1) * (n + 1) - 1] = corner;
         m
     }
+}
+
+/// `r m` for `r` `n × n` (a rotation matrix) and `m` `n × dof`.
+#[inline(always)]
+fn point_mul<R: SeRotation>(
+    r: &R::Matrix,
+    m: &R::ActJacobian,
+    mul: impl Fn(R::Scalar, R::Scalar) -> R::Scalar,
+) -> R::ActJacobian {
+    let (n, d) = (R::POINT_DIM, R::DOF);
+    let (r, m) = (r.as_ref(), m.as_ref());
+    let mut c = R::ActJacobian::zeroed();
+    for i in 0..n {
+        for j in 0..d {
+            let mut s = mul(r[i * n], m[j]);
+            for k in 1..n {
+                s += mul(r[i * n + k], m[k * d + j]);
+            }
+            c.as_mut()[i * d + j] = s;
+        }
+    }
+    c
 }
 
 /// `m a` for `m` `n × dof` and `a` `dof × dof` (each entry a left-to-right sum).

@@ -505,6 +505,18 @@ impl<T: Real> SeRotation for So3<T> {
         let (ji, jt) = (flat3(&ji), flat3(&jt));
         ((ji, flat3(&b1), ji), (jt, flat3(&b2), jt))
     }
+    /// `(Rᵀ, −Rᵀ[t]×, Rᵀ)` from one matrix (`R⁻¹ M(t) = −Rᵀ [t]×`).
+    #[inline(always)]
+    fn adjoint_inv_blocks(&self, t: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
+        let r = self.matrix();
+        let rt = [
+            [r[0][0], r[1][0], r[2][0]],
+            [r[0][1], r[1][1], r[2][1]],
+            [r[0][2], r[1][2], r[2][2]],
+        ];
+        let m = flat3(&rt);
+        (m, flat3(&crate::mat::neg3(&mul3(&rt, &hat(t)))), m)
+    }
     /// `(R, [t]× R, R)`: `Ad(R) = R` and `−M(t) = [t]×`, from one matrix.
     #[inline(always)]
     fn adjoint_blocks(&self, t: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
