@@ -304,15 +304,30 @@ pub fn identity_jacobian<G: LieGroup>() -> G::Jacobian {
 /// left-to-right sum).
 #[inline(always)]
 pub fn mat_mul<T: Real, J: Array<T>>(a: &J, b: &J, n: usize) -> J {
-    let (a, b) = (a.as_ref(), b.as_ref());
-    let mut c = J::zeroed();
-    for i in 0..n {
-        for j in 0..n {
-            let mut s = a[i * n] * b[j];
-            for k in 1..n {
-                s += a[i * n + k] * b[k * n + j];
+    mat_mul_rect(a.as_ref(), b.as_ref(), n, n, |x, y| x * y)
+}
+
+/// `a b` of a `rows × inner` and an `inner × (C::LEN / rows)` matrix,
+/// flattened row-major, each entry the left-to-right sum of `mul(a_ik, b_kj)`
+/// (`mul` is a plain product, or [`crate::real::mul0`] where a factor may be
+/// infinite).
+#[inline(always)]
+pub fn mat_mul_rect<T: Real, C: Array<T>>(
+    a: &[T],
+    b: &[T],
+    rows: usize,
+    inner: usize,
+    mul: impl Fn(T, T) -> T,
+) -> C {
+    let cols = C::LEN / rows;
+    let mut c = C::zeroed();
+    for i in 0..rows {
+        for j in 0..cols {
+            let mut s = mul(a[i * inner], b[j]);
+            for k in 1..inner {
+                s += mul(a[i * inner + k], b[k * cols + j]);
             }
-            c.as_mut()[i * n + j] = s;
+            c.as_mut()[i * cols + j] = s;
         }
     }
     c

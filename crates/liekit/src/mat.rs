@@ -37,6 +37,16 @@ pub fn eye3<T: Real>() -> Mat3<T> {
     [[o, z, z], [z, o, z], [z, z, o]]
 }
 
+/// `mᵀ`.
+#[inline(always)]
+pub fn transpose3<T: Real>(m: &Mat3<T>) -> Mat3<T> {
+    [
+        [m[0][0], m[1][0], m[2][0]],
+        [m[0][1], m[1][1], m[2][1]],
+        [m[0][2], m[1][2], m[2][2]],
+    ]
+}
+
 /// `−m`.
 #[inline(always)]
 pub fn neg3<T: Real>(m: &Mat3<T>) -> Mat3<T> {

@@ -644,39 +644,15 @@ fn point_mul<R: SeRotation>(
     m: &R::ActJacobian,
     mul: impl Fn(R::Scalar, R::Scalar) -> R::Scalar,
 ) -> R::ActJacobian {
-    let (n, d) = (R::POINT_DIM, R::DOF);
-    let (r, m) = (r.as_ref(), m.as_ref());
-    let mut c = R::ActJacobian::zeroed();
-    for i in 0..n {
-        for j in 0..d {
-            let mut s = mul(r[i * n], m[j]);
-            for k in 1..n {
-                s += mul(r[i * n + k], m[k * d + j]);
-            }
-            c.as_mut()[i * d + j] = s;
-        }
-    }
-    c
+    crate::lie::mat_mul_rect(r.as_ref(), m.as_ref(), R::POINT_DIM, R::POINT_DIM, mul)
 }
 
-/// `m a` for `m` `n × dof` and `a` `dof × dof` (each entry a left-to-right sum).
+/// `m a` for `m` `n × dof` and `a` `dof × dof`.
 #[inline(always)]
 fn rect_mul<R: SeRotation>(
     m: &R::ActJacobian,
     a: &R::Jacobian,
     mul: impl Fn(R::Scalar, R::Scalar) -> R::Scalar,
 ) -> R::ActJacobian {
-    let (n, d) = (R::POINT_DIM, R::DOF);
-    let (m, a) = (m.as_ref(), a.as_ref());
-    let mut c = R::ActJacobian::zeroed();
-    for i in 0..n {
-        for j in 0..d {
-            let mut s = mul(m[i * d], a[j]);
-            for k in 1..d {
-                s += mul(m[i * d + k], a[k * d + j]);
-            }
-            c.as_mut()[i * d + j] = s;
-        }
-    }
-    c
+    crate::lie::mat_mul_rect(m.as_ref(), a.as_ref(), R::POINT_DIM, R::DOF, mul)
 }

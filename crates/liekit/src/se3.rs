@@ -438,11 +438,7 @@ impl<T: Real> SeRotation for So3<T> {
         let e = series::cos_remainder_over_4(theta);
         let h = series::se3_q_coeff(theta);
         if left {
-            let jl = [
-                [jr[0][0], jr[1][0], jr[2][0]],
-                [jr[0][1], jr[1][1], jr[2][1]],
-                [jr[0][2], jr[1][2], jr[2][2]],
-            ];
+            let jl = crate::mat::transpose3(&jr);
             let q = q_entries(rho, phi, c, e, h);
             let jl = flat3(&jl);
             return (exp, t, (jl, flat3(&q), jl));
@@ -496,11 +492,7 @@ impl<T: Real> SeRotation for So3<T> {
         phi: &[T; 3],
     ) -> (([T; 9], [T; 9], [T; 9]), ([T; 9], [T; 9], [T; 9])) {
         let ji = so3::right_jacobian_inv(phi);
-        let jt = [
-            [ji[0][0], ji[1][0], ji[2][0]],
-            [ji[0][1], ji[1][1], ji[2][1]],
-            [ji[0][2], ji[1][2], ji[2][2]],
-        ];
+        let jt = crate::mat::transpose3(&ji);
         let (b1, b2) = inv_q_block_pair(rho, phi);
         let (ji, jt) = (flat3(&ji), flat3(&jt));
         ((ji, flat3(&b1), ji), (jt, flat3(&b2), jt))
@@ -509,11 +501,7 @@ impl<T: Real> SeRotation for So3<T> {
     #[inline(always)]
     fn adjoint_inv_blocks(&self, t: &[T; 3]) -> ([T; 9], [T; 9], [T; 9]) {
         let r = self.matrix();
-        let rt = [
-            [r[0][0], r[1][0], r[2][0]],
-            [r[0][1], r[1][1], r[2][1]],
-            [r[0][2], r[1][2], r[2][2]],
-        ];
+        let rt = crate::mat::transpose3(&r);
         let m = flat3(&rt);
         (m, flat3(&crate::mat::neg3(&mul3(&rt, &hat(t)))), m)
     }
@@ -573,9 +561,14 @@ mod tests {
         ])
     }
 
-    #[test]
-    fn q_entries_equal_the_products() {
-        // agreement to rounding (the high-precision check is the accuracy report)
+    /// `a(ρ, φ)` agrees with `b(τ)` to rounding (64 eps of the largest
+    /// entry) at a fixed set of tangents; the high-precision checks are the
+    /// accuracy report's.
+    fn agree_to_rounding(
+        what: &str,
+        a: impl Fn(&[f64; 3], &[f64; 3]) -> quat::Mat3<f64>,
+        b: impl Fn(&[f64; 6]) -> quat::Mat3<f64>,
+    ) {
         for tau in [
             [0.3, -1.2, 2.0, 0.5, -0.7, 1.1],
             [1.0, 2.0, 3.0, 1e-9, 0.0, 0.0],
@@ -585,14 +578,13 @@ mod tests {
             [1.0, -1.0, 0.5, 2.5, 3.0, -1.0],
         ] {
             let (rho, phi) = split(&tau);
-            let a = q_block(&rho, &phi);
-            let b = q_by_products(&rho, &phi);
+            let (a, b) = (a(&rho, &phi), b(&tau));
             let scale = b.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
             for i in 0..3 {
                 for j in 0..3 {
                     assert!(
                         (a[i][j] - b[i][j]).abs() <= 64.0 * f64::EPSILON * scale,
-                        "{tau:?} [{i}][{j}]: {} vs {}",
+                        "{what} {tau:?} [{i}][{j}]: {} vs {}",
                         a[i][j],
                         b[i][j]
                     );
@@ -602,31 +594,16 @@ mod tests {
     }
 
     #[test]
+    fn q_entries_equal_the_products() {
+        agree_to_rounding("Q", q_block, |tau| {
+            let (rho, phi) = split(tau);
+            q_by_products(&rho, &phi)
+        });
+    }
+
+    #[test]
     fn inverse_block_closed_form_equals_the_product() {
-        // agreement to rounding (high-precision checks live in pytest)
-        for tau in [
-            [0.3, -1.2, 2.0, 0.5, -0.7, 1.1],
-            [1.0, 2.0, 3.0, 1e-9, 0.0, 0.0],
-            [-4.0, 0.5, 1.0, 2.0, 2.0, -0.9],
-            [1e-3, 1e3, -2.0, 3.1, 0.0, 0.03],
-            [0.2, 0.1, -0.3, 0.0, 0.0, 0.0],
-            [1.0, -1.0, 0.5, 2.5, 3.0, -1.0],
-        ] {
-            let (rho, phi) = split(&tau);
-            let a = inv_q_block(&rho, &phi);
-            let b = block_by_product(&tau);
-            let scale = b.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-            for i in 0..3 {
-                for j in 0..3 {
-                    assert!(
-                        (a[i][j] - b[i][j]).abs() <= 64.0 * f64::EPSILON * scale,
-                        "{tau:?} [{i}][{j}]: {} vs {}",
-                        a[i][j],
-                        b[i][j]
-                    );
-                }
-            }
-        }
+        agree_to_rounding("inverse block", inv_q_block, block_by_product);
     }
 
     #[test]

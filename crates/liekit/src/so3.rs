@@ -472,11 +472,7 @@ impl<T: Real> LieGroup for So3<T> {
     #[inline]
     fn right_left_jacobian_inv(tau: &[T; 3]) -> ([T; 9], [T; 9]) {
         let j = right_jacobian_inv(tau);
-        let t = [
-            [j[0][0], j[1][0], j[2][0]],
-            [j[0][1], j[1][1], j[2][1]],
-            [j[0][2], j[1][2], j[2][2]],
-        ];
+        let t = crate::mat::transpose3(&j);
         (flat3(&j), flat3(&t))
     }
     /// `∂(R p)/∂R = −R [p]×` (Solà et al., App. B), `∂(R p)/∂p = R`.
