@@ -292,19 +292,6 @@ fn vec_array<'py, T: numpy::Element + Copy>(py: Python<'py>, data: &[T]) -> Boun
     a.into_any()
 }
 
-/// A fresh, writeable `m × m` matrix holding `data` (row-major).
-fn mat_array<'py, T: numpy::Element + Copy>(
-    py: Python<'py>,
-    m: usize,
-    data: &[T],
-) -> Bound<'py, PyAny> {
-    // SAFETY: every element is written just below, before the array is shared.
-    let a = unsafe { PyArray2::<T>::new(py, [m, m], false) };
-    // SAFETY: fresh, contiguous, not shared yet.
-    unsafe { a.as_slice_mut().expect("fresh arrays are contiguous") }.copy_from_slice(data);
-    a.into_any()
-}
-
 /// Parameters of type `T` padded with zeros to [`MAXP`] float64 entries.
 fn pad<T: Real>(x: &[T], f32: bool) -> One {
     let mut p = [0.0; MAXP];
@@ -460,8 +447,9 @@ fn tuple_of<'py>(py: Python<'py>, items: Vec<Bound<'py, PyAny>>) -> PyResult<Bou
     Ok(PyTuple::new(py, items)?.into_any())
 }
 
-/// A `d × d` (or `r × c`) matrix array of one element's Jacobian.
-fn jac_array<'py, T: numpy::Element + Copy>(
+/// A fresh, writeable `rows × cols` matrix holding `data` (row-major): one
+/// element's matrix or Jacobian.
+fn mat_array<'py, T: numpy::Element + Copy>(
     py: Python<'py>,
     rows: usize,
     cols: usize,
@@ -829,7 +817,7 @@ impl Element {
                 } else {
                     let (t, jx, jy) = if left { x.minus_left_jac(&y) } else { x.minus_right_jac(&y) };
                     let d = G::DOF;
-                    tuple_of(py, vec![vec_array(py, t.as_ref()), jac_array(py, d, d, jx.as_ref())?, jac_array(py, d, d, jy.as_ref())?])
+                    tuple_of(py, vec![vec_array(py, t.as_ref()), mat_array(py, d, d, jx.as_ref())?, mat_array(py, d, d, jy.as_ref())?])
                 }
             }, else unreachable!());
         }
@@ -925,8 +913,8 @@ impl Element {
                         } else {
                             let (y, jx, jt) = if left { x.plus_left_jac(&tau) } else { x.plus_right_jac(&tau) };
                             let d = G::DOF;
-                            let jx = if left { eye_of::<G>(py, g)? } else { jac_array(py, d, d, jx.as_ref())? };
-                            tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jx, jac_array(py, d, d, jt.as_ref())?])
+                            let jx = if left { eye_of::<G>(py, g)? } else { mat_array(py, d, d, jx.as_ref())? };
+                            tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jx, mat_array(py, d, d, jt.as_ref())?])
                         }
                     }, else unreachable!());
                 }
@@ -994,7 +982,7 @@ impl Element {
                 } else {
                     let (y, j) = x.inverse_jac();
                     let d = G::DOF;
-                    tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, jac_array(py, d, d, j.as_ref())?])
+                    tuple_of(py, vec![new_inline(&t, g, pad(y.params().as_ref(), f32))?, mat_array(py, d, d, j.as_ref())?])
                 }
             }, else Err(no_group()));
         }
@@ -1082,7 +1070,7 @@ impl Element {
                     } else {
                         let (t, j) = x.log_jac();
                         let d = G::DOF;
-                        tuple_of(py, vec![vec_array(py, t.as_ref()), jac_array(py, d, d, j.as_ref())?])
+                        tuple_of(py, vec![vec_array(py, t.as_ref()), mat_array(py, d, d, j.as_ref())?])
                     }
                 }, else Err(no_group()));
             }
@@ -1142,7 +1130,7 @@ impl Element {
             if let Some((a, f32)) = single(slf, g) {
                 return with_one!(f32, g, G => {
                     let m = el::<G>(&a).to_matrix();
-                    Ok(mat_array(py, G::MATRIX_DIM, m.as_ref()))
+                    mat_array(py, G::MATRIX_DIM, G::MATRIX_DIM, m.as_ref())
                 }, else Err(no_group()));
             }
         }
@@ -1179,7 +1167,7 @@ impl Element {
         if let Some((a, f32)) = single(slf, g) {
             return with_one!(f32, g, G => {
                 let d = G::DOF;
-                jac_array(py, d, d, el::<G>(&a).adjoint().as_ref())
+                mat_array(py, d, d, el::<G>(&a).adjoint().as_ref())
             }, else Err(no_group()));
         }
         let q = array_of(slf)?;
@@ -1271,7 +1259,7 @@ impl Element {
                         } else {
                             let (y, jx, jp) = x.act_jac(&v);
                             let n = G::POINT_DIM;
-                            tuple_of(py, vec![vec_array(py, y.as_ref()), jac_array(py, n, G::DOF, jx.as_ref())?, jac_array(py, n, n, jp.as_ref())?])
+                            tuple_of(py, vec![vec_array(py, y.as_ref()), mat_array(py, n, G::DOF, jx.as_ref())?, mat_array(py, n, n, jp.as_ref())?])
                         }
                     }, else Err(no_group()));
                 }
@@ -1356,7 +1344,7 @@ impl Element {
                 } else {
                     let (x, j) = G::exp_jac(&tau);
                     let d = G::DOF;
-                    tuple_of(py, vec![new_inline(cls, g, pad(x.params().as_ref(), f32))?, jac_array(py, d, d, j.as_ref())?])
+                    tuple_of(py, vec![new_inline(cls, g, pad(x.params().as_ref(), f32))?, mat_array(py, d, d, j.as_ref())?])
                 }
             }, else Err(no_group()));
         }
@@ -1400,7 +1388,7 @@ impl Element {
                 } else {
                     let (z, ja, _) = if between { x.between_jac(&y) } else { x.compose_jac(&y) };
                     let d = G::DOF;
-                    tuple_of(py, vec![new_inline(&t, g, pad(z.params().as_ref(), f32))?, jac_array(py, d, d, ja.as_ref())?, eye_of::<G>(py, g)?])
+                    tuple_of(py, vec![new_inline(&t, g, pad(z.params().as_ref(), f32))?, mat_array(py, d, d, ja.as_ref())?, eye_of::<G>(py, g)?])
                 }
             }, else unreachable!());
         }

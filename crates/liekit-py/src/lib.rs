@@ -258,37 +258,6 @@ fn check_finite<T: Float>(what: &str, inp: &Input<'_, '_, T>, width: usize) -> P
     }
 }
 
-// ---------------------------------------------------------------- unary maps
-
-fn unary<'py, T: Float, const A: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Bound<'py, PyAny>,
-    name: &str,
-    out_tail: &[usize],
-    f: impl Fn(&[T; A]) -> [T; O] + Sync + Send,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    unary_out::<T, A, O, false>(py, x, name, out_tail, None, f)
-}
-
-/// [`unary`] writing into `out` when given (see [`out_array`]); `W`: the
-/// loop compiled for AVX2 + FMA where available (`batch::map_wide`), for the
-/// kernels measured to gain from it.
-fn unary_out<'py, T: Float, const A: usize, const O: usize, const W: bool>(
-    py: Python<'py>,
-    x: &Bound<'py, PyAny>,
-    name: &str,
-    out_tail: &[usize],
-    out: Option<&Bound<'py, PyAny>>,
-    f: impl Fn(&[T; A]) -> [T; O] + Sync + Send,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    let inp = Input::<T>::new(x, name, &[A])?;
-    let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
-    let o = out_slice(&out);
-    let data = inp.data();
-    run(py, inp.len(), || batch::map_with::<T, A, O, W>(data, o, f));
-    Ok(out)
-}
-
 /// A fresh output array, or the caller's `out=` array after checking it: the
 /// exact shape `batch + tail`, the kernel's dtype, C-contiguous, writeable, and
 /// not overlapping any input (except being the very same array as an input of
@@ -352,13 +321,13 @@ fn so3_magnitude<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    with_float!(q, "quaternions", T => unary_out::<T, 4, 1, false>(py, q, "quaternions", &[], out, |q| [so3::magnitude(q)]).map(|a| a.into_any()))
+    with_float!(q, "quaternions", T => ops::un::<T, [T; 4], [T; 1], false>(py, q, "quaternions", &[4], &[], out, None, |q| [so3::magnitude(q)]).map(|a| a.into_any()))
 }
 
 /// `[axis, angle]` `(..., 4)` of unit quaternions `(..., 4)`, angle in `[0, π]`.
 #[pyfunction]
 fn so3_as_axis_angle<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    with_float!(q, "quaternions", T => unary::<T, 4, 4>(py, q, "quaternions", &[4], |q| {
+    with_float!(q, "quaternions", T => ops::un::<T, [T; 4], [T; 4], false>(py, q, "quaternions", &[4], &[4], None, None, |q| {
         let (u, a) = so3::to_axis_angle(q);
         [u[0], u[1], u[2], a]
     }).map(|a| a.into_any()))
@@ -367,7 +336,7 @@ fn so3_as_axis_angle<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bo
 /// The canonical sign of unit quaternions `(..., 4)` (`w ≥ 0`).
 #[pyfunction]
 fn so3_canonical<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    with_float!(q, "quaternions", T => unary::<T, 4, 4>(py, q, "quaternions", &[4], quat::canonical).map(|a| a.into_any()))
+    with_float!(q, "quaternions", T => ops::un::<T, [T; 4], [T; 4], false>(py, q, "quaternions", &[4], &[4], None, None, quat::canonical).map(|a| a.into_any()))
 }
 
 // ------------------------------------------------------ validating constructors
@@ -494,7 +463,7 @@ fn jacobian_coefficients<'py>(
     theta: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     use liekit::series as s;
-    with_float!(theta, "angles", T => unary::<T, 1, 5>(py, theta, "angles", &[5], |t| {
+    with_float!(theta, "angles", T => ops::un::<T, [T; 1], [T; 5], false>(py, theta, "angles", &[1], &[5], None, None, |t| {
         let t = t[0];
         [
             s::one_minus_cos_over_sq(t),

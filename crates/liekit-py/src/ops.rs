@@ -112,7 +112,7 @@ type Out<'py> = PyResult<Bound<'py, PyAny>>;
 /// `f` over a batch of `A`s (trailing shape `tail`) to `O`s (trailing shape
 /// `out_tail`), into `out` when given; `W`: the AVX2 + FMA loop.
 #[allow(clippy::too_many_arguments)]
-fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
+pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
     name: &str,
