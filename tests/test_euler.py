@@ -20,6 +20,7 @@ import warnings
 
 import numpy as np
 import pytest
+from liekit_ref.inputs import algorithm_axes as _algorithm_axes
 from scipy.spatial.transform import Rotation
 
 from liekit import SO3, GimbalLockWarning
@@ -134,18 +135,6 @@ def ang_diff(a, b) -> np.ndarray:
     r = np.abs(np.asarray(a, np.float64) - np.asarray(b, np.float64))
     r = np.where(r > 2 * np.pi, np.remainder(r, 2 * np.pi), r)
     return np.where(r > np.pi, 2 * np.pi - r, r)
-
-
-def _algorithm_axes(seq: str):
-    """Bernardes & Viollet's axes ``(i, j, k)`` (of the extrinsic reading), the
-    proper flag and the parity sign, as in scipy's ``as_euler``."""
-    axes = ["xyz".index(ch) for ch in seq.lower()]
-    i, j, k = axes if seq.islower() else axes[::-1]
-    proper = i == k
-    if proper:
-        k = 3 - i - j
-    sign = 1.0 if (j - i) % 3 == 1 else -1.0
-    return i, j, k, proper, sign
 
 
 def quat_from_halves(seq: str, hab, hcd, tp, tm) -> np.ndarray:

@@ -224,7 +224,9 @@ def axis_angle_inputs(dtype, quick: bool):
 # ------------------------------------------------------------ Euler inputs
 
 
-def _algorithm_axes(seq: str):
+def algorithm_axes(seq: str):
+    """Bernardes & Viollet's axes ``(i, j, k)`` (of the extrinsic reading), the
+    proper flag and the parity sign, as in scipy's ``as_euler``."""
     axes = ["xyz".index(ch) for ch in seq.lower()]
     i, j, k = axes if seq.islower() else axes[::-1]
     proper = i == k
@@ -239,7 +241,7 @@ def _quat_from_halves(seq, hab, hcd, tp, tm) -> np.ndarray:
     are ``a + ib = hab e^{i tp}``, ``c + id = hcd e^{i tm}``: its middle Euler
     angle is ``2 atan2(hcd, hab)`` (minus π/2 for Tait–Bryan); ``hcd = 0`` or
     ``hab = 0`` is an exact lock (exact zeros, or exact opposites)."""
-    i, j, k, proper, sign = _algorithm_axes(seq)
+    i, j, k, proper, sign = algorithm_axes(seq)
     a, b = hab * np.cos(tp), hab * np.sin(tp)
     c, d = hcd * np.cos(tm), hcd * np.sin(tm)
     q = np.empty(np.shape(a) + (4,))
