@@ -330,6 +330,26 @@ def _rows_of(g, gname: str) -> list[Row]:
         lambda o, i, eps: _err_act(G, o, i, eps),
     )
 
+    def mk_act_one(dt, q):
+        # one element on a batch of 4 points per call: the kernels' path for a
+        # single element (its matrix once, then R p + t per point)
+        p = elements(gname, dt, q)
+        pts = points(gname, dt, q, len(p))
+        m = len(p) // 4
+        groups = pts[: 4 * m].reshape(m, 4, -1)
+        out = eval_batch(
+            lambda: np.concatenate([cls.from_params(p[4 * j]).act(g) for j, g in enumerate(groups)])
+        )
+        ins = [(p[4 * j], v) for j, g in enumerate(groups) for v in g]
+        return ins, out
+
+    add(
+        "act, one element × 4 points",
+        "elements × points (scales 1e-8 … 1e8)",
+        mk_act_one,
+        lambda o, i, eps: _err_act(G, o, i, eps),
+    )
+
     for side in ("right", "left"):
 
         def mk_plus(dt, q, side=side):

@@ -451,7 +451,8 @@ fn so3_as_euler<'py>(
         let mut mask = vec![false; n];
         let data = inp.data();
         let m = &mut mask;
-        run(py, n, || batch::map_flagged::<T, 4, 3>(data, o, m, |q| euler::from_quat(&s, q)));
+        // ~100 ns per element: threads from ~700 elements on (`task_len_cost`)
+        run(py, n, || batch::map_flagged::<T, 4, 3>(data, o, m, 48, |q| euler::from_quat(&s, q)));
         let mask = PyArray1::from_vec(py, mask).reshape(inp.batch.to_vec())?;
         Ok((out.into_any(), mask.into_any()))
     })

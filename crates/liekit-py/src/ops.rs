@@ -139,12 +139,31 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
 #[allow(clippy::too_many_arguments)]
 fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     py: Python<'py>,
+    xa: (&Bound<'py, PyAny>, &str, &[usize]),
+    yb: (&Bound<'py, PyAny>, &str, &[usize]),
+    out_tail: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    finite_b: Option<&str>,
+    f: impl Fn(&A, &B) -> O + Send + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    type Never<A, B, O> = (fn(&A) -> A, fn(&A, &B) -> O);
+    bin_prepared::<T, A, B, O, A, W>(py, xa, yb, out_tail, out, finite_b, f, None::<Never<A, B, O>>)
+}
+
+/// [`bin`], with a second form of `f` for one `x` against many `y`:
+/// `one = (prepare, g)` computes `prepare(x)` once and then `g(&prepared, y)`
+/// per `y` (an element's matrix once, then one matrix-vector product per
+/// point). Used when `x` holds a single element and the result more than one.
+#[allow(clippy::too_many_arguments)]
+fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
+    py: Python<'py>,
     (x, xname, ta): (&Bound<'py, PyAny>, &str, &[usize]),
     (y, yname, tb): (&Bound<'py, PyAny>, &str, &[usize]),
     out_tail: &[usize],
     out: Option<&Bound<'py, PyAny>>,
     finite_b: Option<&str>,
     f: impl Fn(&A, &B) -> O + Send + Sync,
+    one: Option<(impl Fn(&A) -> P, impl Fn(&P, &B) -> O + Sync)>,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let x = Input::<T>::new(x, xname, ta)?;
     let y = Input::<T>::new(y, yname, tb)?;
@@ -157,6 +176,13 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     let (a, b) = (x.data(), y.data());
     let (sa, sb) = (x.batch, y.batch);
     let n: usize = shape.iter().product();
+    if let Some((prepare, g)) = one {
+        if x.len() == 1 && n > 1 {
+            let pa = prepare(A::from_slice(a));
+            run(py, n, || batch::map_arrays::<T, B, O, W>(b, o, |v| g(&pa, v)));
+            return Ok(out);
+        }
+    }
     run(py, n, || {
         batch::zip_arrays::<T, T, A, B, O, W>(a, sa, b, sb, o, &shape, f)
     });
@@ -977,7 +1003,7 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    bin::<G::Scalar, G::Params, G::Point, G::Point, false>(
+    bin_prepared::<G::Scalar, G::Params, G::Point, G::Point, G::Matrix, false>(
         py,
         (x, names(gid).0, &z.p),
         (p, "points", &z.n),
@@ -986,6 +1012,8 @@ where
         None,
         // (inlining left to the compiler: forcing it measured no faster)
         |q, v| el::<G>(q).act(v),
+        // one element on many points: its matrix once (see `act_by_matrix`)
+        Some((|q: &G::Params| el::<G>(q).to_matrix(), G::act_by_matrix)),
     )
     .map(|a| a.into_any())
 }

@@ -156,7 +156,17 @@ fn use_threads(n: usize) -> bool {
 /// runs on the calling thread.
 #[inline(always)]
 fn task_len(n: usize) -> Option<usize> {
-    if !use_threads(n) {
+    task_len_cost(n, 1)
+}
+
+/// [`task_len`] for a kernel whose element costs about `cost` times a cheap
+/// kernel's (compose, ~2 ns): the batch splits from `PAR_MIN / cost` elements
+/// on, in tasks of `TASK / cost`, so the work before threads pay off (~60 µs)
+/// is the same for every kernel. (`as_euler`, ~100 ns per element, splits a
+/// batch of a thousand.)
+#[inline(always)]
+fn task_len_cost(n: usize, cost: usize) -> Option<usize> {
+    if !use_threads(n.saturating_mul(cost.max(1))) {
         return None;
     }
     let threads = num_threads();
@@ -166,7 +176,7 @@ fn task_len(n: usize) -> Option<usize> {
         return Some(n.div_ceil(threads));
     }
     let _ = threads;
-    Some(TASK)
+    Some((TASK / cost.max(1)).max(1))
 }
 
 /// Runs `f` compiled for AVX2 and FMA when the CPU has them (detected at run
@@ -588,10 +598,12 @@ pub fn map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
 
 /// Like [`map`], with a flag per element: `f` returns the element's output and
 /// its flag, written to `flags[i]` (`flags` holds one entry per element).
+/// `cost`: the element's cost relative to a cheap kernel's (see [`task_len_cost`]).
 pub fn map_flagged<T: Real, const A: usize, const O: usize>(
     inp: &[T],
     out: &mut [T],
     flags: &mut [bool],
+    cost: usize,
     f: impl Fn(&[T; A]) -> ([T; O], bool) + Sync,
 ) {
     let n = inp.len() / A;
@@ -606,7 +618,7 @@ pub fn map_flagged<T: Real, const A: usize, const O: usize>(
         }
     };
     #[cfg(feature = "parallel")]
-    if let Some(per) = task_len(n) {
+    if let Some(per) = task_len_cost(n, cost) {
         use rayon::prelude::*;
         out.par_chunks_mut(O * per)
             .zip(flags.par_chunks_mut(per))
@@ -890,7 +902,7 @@ mod tests {
             assert!(out.iter().enumerate().all(|(i, v)| *v == 2.0 * i as f64));
             let mut out = vec![0.0; n];
             let mut flags = vec![false; n];
-            map_flagged::<f64, 1, 1>(&a, &mut out, &mut flags, |x| {
+            map_flagged::<f64, 1, 1>(&a, &mut out, &mut flags, 1, |x| {
                 ([x[0] + 1.0], x[0] as usize % 3 == 1)
             });
             assert!(out.iter().enumerate().all(|(i, v)| *v == i as f64 + 1.0));

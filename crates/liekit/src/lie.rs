@@ -153,6 +153,33 @@ pub trait LieGroup: Copy + Sized {
         Self::right_jacobian_inv(&negated(tau))
     }
 
+    /// The action of the element whose matrix ([`to_matrix`](LieGroup::to_matrix))
+    /// is `m` on `p`: `R p` (SO(n)) or `R p + t` (SE(n)), each coordinate the
+    /// row's products summed left to right, then `+ t`.
+    ///
+    /// For one element acting on many points: the matrix is formed once and
+    /// each point costs `d²` multiply-adds, where [`act`](LieGroup::act) of an
+    /// SO(3) quaternion costs ~30 flops per point. The results differ from
+    /// `act`'s in the last bits (both are within a few eps of the exact
+    /// rotation: `tests/test_accuracy.py`).
+    #[inline(always)]
+    fn act_by_matrix(m: &Self::Matrix, p: &Self::Point) -> Self::Point {
+        let (n, d) = (Self::MATRIX_DIM, Self::POINT_DIM);
+        let (m, p) = (m.as_ref(), p.as_ref());
+        let mut out = Self::Point::zeroed();
+        for (r, o) in out.as_mut().iter_mut().enumerate() {
+            let mut s = m[r * n] * p[0];
+            for c in 1..d {
+                s = s + m[r * n + c] * p[c];
+            }
+            if n > d {
+                s = s + m[r * n + d];
+            }
+            *o = s;
+        }
+        out
+    }
+
     /// `self⁻¹ ∘ other`, the motion from `self` to `other`.
     #[inline]
     fn between(&self, other: &Self) -> Self {
