@@ -49,6 +49,41 @@ def _wrap_params(q: np.ndarray) -> SO3:
     return wrap(SO3, freeze(np.ascontiguousarray(q)))
 
 
+def _euler(seq: str, q: np.ndarray, suppress: bool) -> np.ndarray:
+    """liekit's Euler kernel with scipy's lock convention: where the middle
+    angle is within 1e-7 of lock, the third angle is set to 0 and folded into
+    the first (``a ± c``, the sign that rebuilds the rotation), which keeps
+    liekit's accuracy; scipy's ``UserWarning`` is warned."""
+    angles, mask = _core.so3_as_euler(seq, q, None)
+    if mask.any():
+        if not suppress:
+            warnings.warn(_LOCK_MSG, GimbalLockWarning, stacklevel=3)
+        a = angles[mask]
+        target = SO3.from_quat(q[mask])
+        best = None
+        for sgn in (1.0, -1.0):
+            cand = a.copy()
+            cand[:, 0] = a[:, 0] + sgn * a[:, 2]
+            cand[:, 2] = 0.0
+            cand[:, 0] = (cand[:, 0] + np.pi) % (2 * np.pi) - np.pi
+            err = np.asarray(SO3.from_euler(seq, cand).angle_to(target))
+            if best is None:
+                best, best_err = cand, err
+            else:
+                pick = err < best_err
+                best[pick] = cand[pick]
+        angles[mask] = best
+    return angles
+
+
+def _rotvec(g: SO3) -> np.ndarray:
+    """``g.log()``, with scipy's sign at exact half turns (``w = 0``): the
+    canonical quaternion's rotation vector."""
+    if (g.params[..., 3] == 0.0).any():
+        g = _wrap_params(g.as_quat(canonical=True))
+    return g.log()
+
+
 def _order(order: object) -> bool:
     """True for an extrinsic Davenport order, False for intrinsic."""
     if order in ("e", "extrinsic"):
@@ -352,14 +387,14 @@ class Rotation:
         ``liekit.SO3.align_vectors``: Davenport's q-method, Kabsch 1976).
 
         Returns ``(rotation, rssd)`` or ``(rotation, rssd, sensitivity)``;
-        ``rssd`` is a Python float as scipy's.
+        ``rssd`` is a NumPy float64 as scipy's.
         """
         out = SO3.align_vectors(_f64(a), _f64(b), None if weights is None else _f64(weights),
                                 return_sensitivity)
         rot = cls._wrap(_g64(out[0]))
         if return_sensitivity:
-            return rot, float(out[1]), np.asarray(out[2], dtype=_F64)
-        return rot, float(out[1])
+            return rot, _F64(out[1]), np.asarray(out[2], dtype=_F64)
+        return rot, _F64(out[1])
 
     # ---------------------------------------------------------------- outputs
 
@@ -376,7 +411,7 @@ class Rotation:
     def as_rotvec(self, degrees: bool = False) -> np.ndarray:
         """Principal rotation vectors ``(..., 3)``, angle in ``[0, π]``
         (``liekit.SO3.log``)."""
-        v = self._g.log()
+        v = _rotvec(self._g)
         return np.rad2deg(v) if degrees else v
 
     def as_mrp(self) -> np.ndarray:
@@ -397,13 +432,11 @@ class Rotation:
         if not isinstance(seq, str) or len(seq) != 3:
             raise ValueError(f"Expected 3 axes, got {seq!r}.")
         try:
-            angles, mask = _core.so3_as_euler(seq, self._g.params, None)
+            angles = _euler(seq, self._g.params, suppress_warnings)
         except (ValueError, TypeError):
             raise ValueError(f"Expected axes from `seq` to be from ['x', 'y', 'z'] or "
                              f"['X', 'Y', 'Z'], all of one case, no two consecutive equal; "
                              f"got {seq!r}") from None
-        if not suppress_warnings and mask.any():
-            warnings.warn(_LOCK_MSG, GimbalLockWarning, stacklevel=2)
         if degrees:
             np.rad2deg(angles, out=angles)
         return angles
@@ -442,9 +475,7 @@ class Rotation:
         c = SO3.from_matrix(np.stack([n1, n2, nc], axis=1))
         t = SO3.from_axis_angle(np.array([0.0, 1.0, 0.0]), np.array(lam)) @ c.inverse()
         g2 = t @ self._g @ c
-        angles, mask = _core.so3_as_euler("xyx" if extrinsic else "XYX", g2.params, None)
-        if not suppress_warnings and mask.any():
-            warnings.warn(_LOCK_MSG, GimbalLockWarning, stacklevel=2)
+        angles = _euler("xyx" if extrinsic else "XYX", g2.params, suppress_warnings)
         angles[..., 1] -= lam
         if flip:
             angles[..., 1] *= -1.0
@@ -506,7 +537,7 @@ class Rotation:
             return Rotation._wrap(self._g)
         if n == -1:
             return Rotation._wrap(self._g.inverse())
-        return Rotation._wrap(SO3.exp(n * self._g.log()))
+        return Rotation._wrap(SO3.exp(n * _rotvec(self._g)))
 
     def inv(self) -> Rotation:
         """The inverse rotations (``liekit.SO3.inverse``: conjugate quaternions)."""
@@ -660,6 +691,8 @@ def _shape(num: Any, shape: Any) -> tuple[int, ...]:
 
 def _from_quat(quat: Any, scalar_first: bool) -> SO3:
     q = _f64(quat)
-    if q.ndim == 0 or q.shape[-1] != 4:
+    if q.ndim == 0:
+        raise IndexError("Expected `quat` to have shape (..., 4), got a scalar.")
+    if q.shape[-1] != 4:
         raise ValueError(f"Expected `quat` to have shape (..., 4), got {q.shape}.")
     return SO3.from_quat(q, scalar_first=scalar_first)
