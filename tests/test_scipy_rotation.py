@@ -1,3 +1,4 @@
+# ruff: noqa: B023  (every lambda is called at once by same(), inside its loop)
 """``liekit.scipy.Rotation`` against scipy 1.17's ``Rotation``: the same calls on
 both (``scipy_compat.same``), random and adversarial inputs."""
 
@@ -104,41 +105,57 @@ def test_euler_gimbal_lock(seq: str, degrees: bool) -> None:
         want = ref.as_euler(seq, degrees=degrees)
     np.testing.assert_allclose(got[:, 2], 0.0, atol=0)
     assert lks.Rotation.from_euler(seq, got, degrees=degrees).approx_equal(rot).all()
-    np.testing.assert_allclose(np.cos(np.deg2rad(got) if degrees else got),
-                               np.cos(np.deg2rad(want) if degrees else want), atol=1e-9)
+    np.testing.assert_allclose(
+        np.cos(np.deg2rad(got) if degrees else got),
+        np.cos(np.deg2rad(want) if degrees else want),
+        atol=1e-9,
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         rot.as_euler(seq, suppress_warnings=True)
 
 
 def test_euler_shapes_and_bad() -> None:
-    for seq, a in [("x", 0.5), ("x", [0.5]), ("x", [0.1, 0.2]), ("x", [[0.1], [0.2]]),
-                   ("xy", [0.1, 0.2]), ("xy", [[0.1, 0.2]]), ("xyz", np.zeros((2, 3, 3))),
-                   ("xyz", np.zeros((0, 3))), ("xyz", [1, 2]), ("xxz", [1, 2, 3]),
-                   ("xYz", [1, 2, 3]), ("abc", [1, 2, 3]), ("xyzx", [1, 2, 3, 4])]:
+    for seq, a in [
+        ("x", 0.5),
+        ("x", [0.5]),
+        ("x", [0.1, 0.2]),
+        ("x", [[0.1], [0.2]]),
+        ("xy", [0.1, 0.2]),
+        ("xy", [[0.1, 0.2]]),
+        ("xyz", np.zeros((2, 3, 3))),
+        ("xyz", np.zeros((0, 3))),
+        ("xyz", [1, 2]),
+        ("xxz", [1, 2, 3]),
+        ("xYz", [1, 2, 3]),
+        ("abc", [1, 2, 3]),
+        ("xyzx", [1, 2, 3, 4]),
+    ]:
         same(lambda m: m.Rotation.from_euler(seq, a))
     for seq in ["xy", "xxz", "abc", "xYz"]:
         same(lambda m: m.Rotation.from_quat(Q).as_euler(seq))
 
 
 def test_davenport() -> None:
-    ax_sets = [np.eye(3), np.eye(3)[[0, 1, 0]], np.eye(3)[[2, 0, 2]],
-               np.array([[1.0, 0, 0], [0, 1, 0], [1, 0, 1]]),
-               np.array([[1.0, 0, 0], [0, 1, 0], [1, 0, -1]]),
-               np.array([[1.0, 0, 0], [0, 1, 0], [-1, 0, 0.3]])]
+    ax_sets = [
+        np.eye(3),
+        np.eye(3)[[0, 1, 0]],
+        np.eye(3)[[2, 0, 2]],
+        np.array([[1.0, 0, 0], [0, 1, 0], [1, 0, 1]]),
+        np.array([[1.0, 0, 0], [0, 1, 0], [1, 0, -1]]),
+        np.array([[1.0, 0, 0], [0, 1, 0], [-1, 0, 0.3]]),
+    ]
     for ax, order in itertools.product(ax_sets, ["e", "i", "extrinsic", "intrinsic"]):
         a = RNG.uniform(-1, 1, size=(5, 3))
         same(lambda m: m.Rotation.from_davenport(ax, order, a))
         same(lambda m: m.Rotation.from_davenport(ax, order, a[0]))
         same(lambda m: m.Rotation.from_quat(Q).as_davenport(ax, order), atol=1e-10)
-        same(lambda m: m.Rotation.from_quat(Q1).as_davenport(ax, order, degrees=True),
-             atol=1e-8)
+        same(lambda m: m.Rotation.from_quat(Q1).as_davenport(ax, order, degrees=True), atol=1e-8)
     same(lambda m: m.Rotation.from_davenport([1, 0, 0], "e", 0.3))
     same(lambda m: m.Rotation.from_davenport(np.eye(3)[:2], "e", [0.3, 0.2]))
     same(lambda m: m.Rotation.from_davenport(np.eye(3), "x", [0.3, 0.2, 0.1]))
     same(lambda m: m.Rotation.from_davenport([[1, 0, 0], [1, 1, 0]], "e", [0.3, 0.2]))
-    same(lambda m: m.Rotation.from_quat(Q).as_davenport([[1, 0, 0], [1, 1, 0], [0, 0, 1]],
-                                                           "e"))
+    same(lambda m: m.Rotation.from_quat(Q).as_davenport([[1, 0, 0], [1, 1, 0], [0, 0, 1]], "e"))
     same(lambda m: m.Rotation.from_quat(Q).as_davenport(np.eye(3), "q"))
 
 
@@ -155,11 +172,29 @@ def test_davenport_lock_accuracy() -> None:
 
 
 def test_compose_apply_broadcast() -> None:
-    for qa, qb in [(Q1, Q1), (Q1, Q), (Q, Q1), (Q, Q), (Q[:1], Q), (Q.reshape(7, 1, 4), Q),
-                   (Q[:0], Q1), (Q[:3], Q)]:
+    for qa, qb in [
+        (Q1, Q1),
+        (Q1, Q),
+        (Q, Q1),
+        (Q, Q),
+        (Q[:1], Q),
+        (Q.reshape(7, 1, 4), Q),
+        (Q[:0], Q1),
+        (Q[:3], Q),
+    ]:
         same(lambda m: m.Rotation.from_quat(qa) * m.Rotation.from_quat(qb))
-    for q, v in [(Q1, V[0]), (Q1, V), (Q, V[0]), (Q, V), (Q[:1], V), (Q, V[:1]),
-                 (Q.reshape(7, 1, 4), V), (Q, V[:3]), (Q1, [1, 2]), (Q[:0], V[0])]:
+    for q, v in [
+        (Q1, V[0]),
+        (Q1, V),
+        (Q, V[0]),
+        (Q, V),
+        (Q[:1], V),
+        (Q, V[:1]),
+        (Q.reshape(7, 1, 4), V),
+        (Q, V[:3]),
+        (Q1, [1, 2]),
+        (Q[:0], V[0]),
+    ]:
         same(lambda m: m.Rotation.from_quat(q).apply(v))
         same(lambda m: m.Rotation.from_quat(q).apply(v, inverse=True))
     same(lambda m: m.Rotation.from_quat(Q1).__mul__(3.0))
@@ -237,12 +272,20 @@ def test_mean_reduce_approx() -> None:
     same(lambda m: m.Rotation.from_quat(q3).mean(axis=[0]))
     for left, right in [("O", None), (None, "T"), ("D3", "C2")]:
         for ri in [False, True]:
-            same(lambda m: m.Rotation.from_quat(Q).reduce(
-                None if left is None else m.Rotation.create_group(left),
-                None if right is None else m.Rotation.create_group(right), return_indices=ri))
-            same(lambda m: m.Rotation.from_quat(Q1).reduce(
-                None if left is None else m.Rotation.create_group(left),
-                None if right is None else m.Rotation.create_group(right), return_indices=ri))
+            same(
+                lambda m: m.Rotation.from_quat(Q).reduce(
+                    None if left is None else m.Rotation.create_group(left),
+                    None if right is None else m.Rotation.create_group(right),
+                    return_indices=ri,
+                )
+            )
+            same(
+                lambda m: m.Rotation.from_quat(Q1).reduce(
+                    None if left is None else m.Rotation.create_group(left),
+                    None if right is None else m.Rotation.create_group(right),
+                    return_indices=ri,
+                )
+            )
     same(lambda m: m.Rotation.from_quat(Q).reduce())
     r2 = sst.Rotation.from_quat(Q).as_quat() + 1e-10
     same(lambda m: m.Rotation.from_quat(Q).approx_equal(m.Rotation.from_quat(r2)))
@@ -277,8 +320,15 @@ def test_pickle_copy_repr() -> None:
 
 def test_float64_results() -> None:
     r = lks.Rotation.from_quat(np.float32(Q))
-    for out in [r.as_quat(), r.as_matrix(), r.as_rotvec(), r.as_euler("xyz"), r.as_mrp(),
-                r.magnitude(), r.apply(np.float32(V))]:
+    for out in [
+        r.as_quat(),
+        r.as_matrix(),
+        r.as_rotvec(),
+        r.as_euler("xyz"),
+        r.as_mrp(),
+        r.magnitude(),
+        r.apply(np.float32(V)),
+    ]:
         assert out.dtype == np.float64
     assert type(lks.Rotation.from_quat(Q1).magnitude()) is np.float64
 

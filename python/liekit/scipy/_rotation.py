@@ -79,7 +79,11 @@ def _euler(seq: str, q: np.ndarray, suppress: bool) -> np.ndarray:
 def _rotvec(g: SO3) -> np.ndarray:
     """``g.log()``, with scipy's sign at exact half turns (``w = 0``): the
     canonical quaternion's rotation vector."""
-    if (g.params[..., 3] == 0.0).any():
+    q = g.params
+    if q.ndim == 1:
+        if q[3] == 0.0:
+            g = _wrap_params(g.as_quat(canonical=True))
+    elif 0.0 in q[..., 3]:
         g = _wrap_params(g.as_quat(canonical=True))
     return g.log()
 
@@ -244,8 +248,7 @@ class Rotation:
         if n == 3:
             if a.ndim == 0 or a.shape[-1] != 3:
                 raise ValueError(
-                    f"Expected `angles` to have shape (..., 3) for sequence {seq!r}, got "
-                    f"{a.shape}"
+                    f"Expected `angles` to have shape (..., 3) for sequence {seq!r}, got {a.shape}"
                 )
         elif n in (1, 2) and a.ndim == 0:
             if n == 2:
@@ -258,9 +261,7 @@ class Rotation:
         return cls._wrap(g)
 
     @classmethod
-    def from_davenport(
-        cls, axes: Any, order: str, angles: Any, degrees: bool = False
-    ) -> Rotation:
+    def from_davenport(cls, axes: Any, order: str, angles: Any, degrees: bool = False) -> Rotation:
         """Rotations from Davenport angles about arbitrary axes.
 
         ``R = R₃(γ) R₂(β) R₁(α)`` about the fixed ``axes`` (extrinsic) or
@@ -350,7 +351,9 @@ class Rotation:
         elif isinstance(rng, np.random.Generator):
             gen = rng
         elif isinstance(rng, np.random.RandomState):
-            q = rng.standard_normal(((1,) if num is None and shape is None else _shape(num, shape)) + (4,))
+            q = rng.standard_normal(
+                ((1,) if num is None and shape is None else _shape(num, shape)) + (4,)
+            )
             r = cls.from_quat(q)
             return r[0] if num is None and shape is None else r
         else:
@@ -389,8 +392,9 @@ class Rotation:
         Returns ``(rotation, rssd)`` or ``(rotation, rssd, sensitivity)``;
         ``rssd`` is a NumPy float64 as scipy's.
         """
-        out = SO3.align_vectors(_f64(a), _f64(b), None if weights is None else _f64(weights),
-                                return_sensitivity)
+        out = SO3.align_vectors(
+            _f64(a), _f64(b), None if weights is None else _f64(weights), return_sensitivity
+        )
         rot = cls._wrap(_g64(out[0]))
         if return_sensitivity:
             return rot, _F64(out[1]), np.asarray(out[2], dtype=_F64)
@@ -422,7 +426,9 @@ class Rotation:
         s = np.where(q[..., 3] < 0, -1.0, 1.0)
         return (s[..., None] * q[..., :3]) / (1.0 + s * q[..., 3])[..., None]
 
-    def as_euler(self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False) -> np.ndarray:
+    def as_euler(
+        self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False
+    ) -> np.ndarray:
         """Euler angles ``(..., 3)`` in sequence order (``liekit.SO3.as_euler``,
         Bernardes & Viollet 2022). At exact gimbal lock the third angle is 0
         and scipy's ``UserWarning`` ("Gimbal lock detected...") is warned for
@@ -434,9 +440,11 @@ class Rotation:
         try:
             angles = _euler(seq, self._g.params, suppress_warnings)
         except (ValueError, TypeError):
-            raise ValueError(f"Expected axes from `seq` to be from ['x', 'y', 'z'] or "
-                             f"['X', 'Y', 'Z'], all of one case, no two consecutive equal; "
-                             f"got {seq!r}") from None
+            raise ValueError(
+                f"Expected axes from `seq` to be from ['x', 'y', 'z'] or "
+                f"['X', 'Y', 'Z'], all of one case, no two consecutive equal; "
+                f"got {seq!r}"
+            ) from None
         if degrees:
             np.rad2deg(angles, out=angles)
         return angles
@@ -548,7 +556,9 @@ class Rotation:
         for a single rotation."""
         return self._g.magnitude()
 
-    def approx_equal(self, other: Rotation, atol: float | None = None, degrees: bool = False) -> Any:
+    def approx_equal(
+        self, other: Rotation, atol: float | None = None, degrees: bool = False
+    ) -> Any:
         """Whether ``‖Log(other ∘ self⁻¹)‖ < atol`` (default 1e-8 rad), per
         broadcast element (scipy returns shape ``(1,)`` for two singles)."""
         if atol is None:
@@ -599,8 +609,10 @@ class Rotation:
         return Rotation._wrap(m)
 
     def reduce(
-        self, left: Rotation | None = None, right: Rotation | None = None,
-        return_indices: bool = False
+        self,
+        left: Rotation | None = None,
+        right: Rotation | None = None,
+        return_indices: bool = False,
     ) -> Any:
         """The element ``l p r`` of least angle over ``l`` in ``left`` and ``r``
         in ``right`` for each ``p`` (one batched composition, ``|w|`` maximized)."""
