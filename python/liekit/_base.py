@@ -139,6 +139,53 @@ def _rebuild(cls: type[_G], params: ArrayLike) -> _G:
     return wrap(cls, freeze(np.array(params, order="C")))
 
 
+# ---------------------------------------------------------------------------
+# Pickling of slotted helper classes (interop): protocols 0 and 1 cannot pickle
+# a class with ``__slots__`` unless it defines ``__getstate__``; these two are
+# assigned as ``__getstate__``/``__setstate__`` by such classes. The state is
+# every slot (and ``__dict__`` entry) that is set; the arrays that were
+# read-only are made read-only again (pickle restores arrays writeable).
+
+
+def _slots_getstate(self: Any) -> dict[str, Any]:
+    state: dict[str, Any] = dict(getattr(self, "__dict__", {}))
+    for klass in type(self).__mro__:
+        slots = klass.__dict__.get("__slots__", ())
+        for name in (slots,) if isinstance(slots, str) else slots:
+            if name not in ("__dict__", "__weakref__") and hasattr(self, name):
+                state[name] = getattr(self, name)
+    frozen = [k for k, v in state.items() if isinstance(v, np.ndarray) and not v.flags.writeable]
+    return {"state": state, "readonly": frozen}
+
+
+def _slots_setstate(self: Any, state: dict[str, Any]) -> None:
+    values = state["state"]
+    for name in state["readonly"]:
+        freeze(values[name])
+    for name, value in values.items():
+        object.__setattr__(self, name, value)
+
+
+def _scipy_transform(what: str) -> Any:
+    """``scipy.spatial.transform``, imported on first use by the scipy
+    conversions (``to_scipy``); scipy is an optional extra of liekit."""
+    try:
+        import scipy.spatial.transform as sst
+    except ImportError as e:
+        raise ImportError(
+            f"{what} needs scipy, an optional dependency of liekit: "
+            "pip install liekit[scipy] (or pip install scipy)"
+        ) from e
+    return sst
+
+
+def _is_scipy(obj: object, name: str) -> bool:
+    """Whether ``obj`` is a ``scipy.spatial.transform.<name>`` (without
+    importing scipy: a scipy object exists only if scipy is imported)."""
+    t = type(obj)
+    return t.__name__ == name and t.__module__.startswith("scipy.spatial.transform")
+
+
 class LieGroup(_core.Element):
     """Base class of the group classes: a batch of elements of any shape.
 
@@ -195,7 +242,50 @@ class LieGroup(_core.Element):
         self._q = type(self).from_params(params)._q
 
     def __reduce__(self) -> tuple[Any, ...]:
+        # the parameters are rebuilt read-only; a subclass's instance
+        # attributes (its ``__dict__``, if it has one) travel as the state
+        state = getattr(self, "__dict__", None)
+        if state:
+            return (_rebuild, (type(self), np.asarray(self._q)), state)
         return (_rebuild, (type(self), np.asarray(self._q)))
+
+    # ------------------------------------------------------------ equality
+    # ``==`` is elementwise exact equality of group elements (NumPy-like): a
+    # bool array of the broadcast batch shape (``np.bool_`` for one element).
+    # For SO3 and SE3, ``q`` and ``−q`` are the same rotation and compare
+    # equal. Elements are mutable (``__setitem__``) and ``==`` is elementwise,
+    # so they are unhashable, like NumPy arrays. See docs/scipy.md ("Interop").
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def _equal(self, other: object) -> Any:
+        if not isinstance(other, LieGroup) or other._gid != self._gid:
+            return NotImplemented
+        a, b = self._q, other._q
+        try:
+            np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+        except ValueError:
+            raise ValueError(
+                f"batch shapes {a.shape[:-1]} and {b.shape[:-1]} do not broadcast together"
+            ) from None
+        eq = (a == b).all(axis=-1)
+        if self.point_dim == 3:  # SO3, SE3: [x, y, z, w, ...]; q ≡ −q
+            neg = (a[..., :4] == -b[..., :4]).all(axis=-1)
+            if a.shape[-1] > 4:
+                neg &= (a[..., 4:] == b[..., 4:]).all(axis=-1)
+            eq = eq | neg
+        return eq[()] if isinstance(eq, np.ndarray) and eq.ndim == 0 else eq
+
+    def __eq__(self, other: object) -> Any:
+        """Elementwise exact equality (``q`` and ``−q`` equal for SO3 and SE3):
+        ``np.bool_`` for one element, a bool array for a batch (broadcast);
+        ``NotImplemented`` for an element of another group or a non-element."""
+        return self._equal(other)
+
+    def __ne__(self, other: object) -> Any:
+        """The negation of :meth:`__eq__`, elementwise."""
+        eq = self._equal(other)
+        return eq if eq is NotImplemented else ~eq
 
     # ------------------------------------------------------------ constructors
 

@@ -13,10 +13,11 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 import numpy as np
 
 from . import _align, _core
-from ._base import LieGroup, call, wrap
+from ._base import LieGroup, _is_scipy, _scipy_transform, call, wrap
 from ._common import (
     as_float_array,
     check_dtype,
+    freeze,
     make_rng,
     normalize_shape,
     result_dtype,
@@ -554,6 +555,81 @@ class SO3(LieGroup, group="SO3"):
         return _align.align_vectors(cls, a, b, weights, return_sensitivity)
 
     # ---------------------------------------------------------------- outputs
+
+    # ------------------------------------------------- scipy conversions
+    # (interop: scipy is imported lazily, only by ``to_scipy``)
+
+    @classmethod
+    def from_scipy(cls, rotation: Any) -> Self:
+        """Rotations from a ``scipy.spatial.transform.Rotation`` (or a
+        :class:`liekit.scipy.Rotation`), of its batch shape, float64.
+
+        Parameters
+        ----------
+        rotation : scipy.spatial.transform.Rotation or liekit.scipy.Rotation
+            A single rotation or a stack of any shape. scipy itself is not
+            imported here (a scipy ``Rotation`` exists only if it is).
+
+        Returns
+        -------
+        SO3
+            Shape ``rotation``'s shape (``()`` for a single rotation), float64
+            (scipy's dtype); the quaternions are taken as stored (sign kept,
+            bit for bit when they are unit to rounding, else normalized as by
+            :meth:`from_quat`). A ``liekit.scipy.Rotation`` is converted
+            without a copy.
+
+        Raises
+        ------
+        TypeError
+            ``rotation`` is neither.
+
+        Examples
+        --------
+        >>> from scipy.spatial.transform import Rotation
+        >>> import liekit
+        >>> liekit.SO3.from_scipy(Rotation.from_rotvec([[0, 0, 1.0]] * 2)).shape
+        (2,)
+        """
+        from .scipy import Rotation as _LkRotation
+
+        if isinstance(rotation, _LkRotation):
+            out: Self = wrap(cls, rotation._g._q)
+            return out
+        if _is_scipy(rotation, "Rotation"):
+            q = np.array(rotation.as_quat(), dtype=np.float64)
+            # scipy's quaternions are unit to rounding: kept bit for bit (a
+            # ``Rotation(q, normalize=False)`` of another norm is normalized)
+            if q.size and np.max(np.abs(np.einsum("...i,...i", q, q) - 1.0)) > 8e-16:
+                return cls.from_quat(q)
+            out = wrap(cls, freeze(q))
+            return out
+        raise TypeError(
+            "SO3.from_scipy takes a scipy.spatial.transform.Rotation or a "
+            f"liekit.scipy.Rotation, got {type(rotation).__module__}.{type(rotation).__name__}"
+        )
+
+    def to_scipy(self) -> Any:
+        """The same rotations as a ``scipy.spatial.transform.Rotation``.
+
+        Returns
+        -------
+        scipy.spatial.transform.Rotation
+            Of this batch shape (single for shape ``()``), float64 (a float32
+            element is cast, scipy renormalizes); the stored quaternions
+            (``x, y, z, w``, sign kept, bit for bit for float64), so
+            ``SO3.from_scipy(g.to_scipy())`` has exactly ``g``'s parameters
+            (float64; a float32 element comes back as float64).
+
+        Raises
+        ------
+        ImportError
+            scipy is not installed (``pip install liekit[scipy]``).
+        """
+        sst = _scipy_transform("SO3.to_scipy")
+        if self._q.dtype == np.float64:  # unit to rounding: taken bit for bit
+            return sst.Rotation(np.array(self._q), normalize=False, copy=False)
+        return sst.Rotation.from_quat(self._q.astype(np.float64))
 
     def as_quat(
         self, canonical: bool = False, scalar_first: bool = False, out: _FloatArray | None = None

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .._base import wrap
+from .._base import _slots_getstate, _slots_setstate, wrap
 from .._so3 import SO3
 from ._rotation import Rotation
 
@@ -180,6 +180,10 @@ class Slerp:
         if single:
             out = out[0]
         return Rotation._wrap(wrap(SO3, out))
+
+    # every pickle protocol (0 and 1 need __getstate__ for a slotted class)
+    __getstate__ = _slots_getstate
+    __setstate__ = _slots_setstate
 
     def __repr__(self) -> str:
         t = self.times
