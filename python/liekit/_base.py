@@ -17,6 +17,7 @@ dtypes) is it converted and the call retried.
 
 from __future__ import annotations
 
+import importlib
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, Literal, SupportsIndex, TypeAlias, TypeVar, cast, overload
@@ -170,7 +171,7 @@ def _scipy_transform(what: str) -> Any:
     """``scipy.spatial.transform``, imported on first use by the scipy
     conversions (``to_scipy``); scipy is an optional extra of liekit."""
     try:
-        import scipy.spatial.transform as sst
+        sst = importlib.import_module("scipy.spatial.transform")
     except ImportError as e:
         raise ImportError(
             f"{what} needs scipy, an optional dependency of liekit: "
