@@ -5,9 +5,9 @@
 
 from __future__ import annotations
 
-import builtins
 import copy
 import pickle
+import sys
 from typing import Any
 
 import numpy as np
@@ -297,13 +297,9 @@ def test_from_scipy_of_a_wrong_type_is_a_type_error(call: Any) -> None:
 
 @pytest.mark.parametrize("G", [SO3, SE3], ids=lambda g: g.__name__)
 def test_to_scipy_without_scipy_names_the_extra(G: Any, monkeypatch: Any) -> None:
-    real = builtins.__import__
-
-    def no_scipy(name: str, *args: Any, **kwargs: Any) -> Any:
-        if name == "scipy" or name.startswith("scipy."):
-            raise ImportError(f"No module named {name!r}")
-        return real(name, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "__import__", no_scipy)
+    # a None entry in sys.modules makes the import raise ImportError, as when
+    # scipy is not installed (scipy may be imported already by other tests)
+    for name in ("scipy", "scipy.spatial", "scipy.spatial.transform"):
+        monkeypatch.setitem(sys.modules, name, None)
     with pytest.raises(ImportError, match=r"pip install liekit\[scipy\]"):
         G.identity().to_scipy()
