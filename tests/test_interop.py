@@ -105,19 +105,9 @@ def _evaluate(name: str, obj: Any) -> np.ndarray:
     return obj._g.params
 
 
-# protocols 0 and 1 need ``__getstate__`` in a slotted class: the classes
-# that do not define it yet (owned elsewhere) are listed here, and Slerp and
-# RotationSpline (which define it) hold a Rotation, which does not yet
-_NO_OLD_PROTOCOLS = {
-    "scipy.Slerp",
-    "scipy.RotationSpline",
-    "Interpolator",
-    "RotationSpline",
-    "LieBSpline",
-    "Trajectory",
-    "scipy.Rotation",
-    "scipy.RigidTransform",
-}
+# every class pickles at every protocol (slotted classes through
+# ``_common.slots_getstate``); none is exempt
+_NO_OLD_PROTOCOLS: set[str] = set()
 
 
 @pytest.mark.parametrize("name", list(_helpers()))

@@ -140,33 +140,6 @@ def _rebuild(cls: type[_G], params: ArrayLike) -> _G:
     return wrap(cls, freeze(np.array(params, order="C")))
 
 
-# ---------------------------------------------------------------------------
-# Pickling of slotted helper classes (interop): protocols 0 and 1 cannot pickle
-# a class with ``__slots__`` unless it defines ``__getstate__``; these two are
-# assigned as ``__getstate__``/``__setstate__`` by such classes. The state is
-# every slot (and ``__dict__`` entry) that is set; the arrays that were
-# read-only are made read-only again (pickle restores arrays writeable).
-
-
-def _slots_getstate(self: Any) -> dict[str, Any]:
-    state: dict[str, Any] = dict(getattr(self, "__dict__", {}))
-    for klass in type(self).__mro__:
-        slots = klass.__dict__.get("__slots__", ())
-        for name in (slots,) if isinstance(slots, str) else slots:
-            if name not in ("__dict__", "__weakref__") and hasattr(self, name):
-                state[name] = getattr(self, name)
-    frozen = [k for k, v in state.items() if isinstance(v, np.ndarray) and not v.flags.writeable]
-    return {"state": state, "readonly": frozen}
-
-
-def _slots_setstate(self: Any, state: dict[str, Any]) -> None:
-    values = state["state"]
-    for name in state["readonly"]:
-        freeze(values[name])
-    for name, value in values.items():
-        object.__setattr__(self, name, value)
-
-
 def _scipy_transform(what: str) -> Any:
     """``scipy.spatial.transform``, imported on first use by the scipy
     conversions (``to_scipy``); scipy is an optional extra of liekit."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _core
 from ._base import LieGroup, wrap
-from ._common import as_float_array
+from ._common import as_float_array, slots_getstate, slots_setstate
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -121,6 +121,9 @@ class LieBSpline(Generic[_G]):
     """
 
     __slots__ = ("_points", "_deltas", "_knot_spacing", "_start_time", "_order", "_range")
+    # pickling at every protocol, read-only arrays kept read-only
+    __getstate__ = slots_getstate
+    __setstate__ = slots_setstate
 
     def __init__(
         self,

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _core
 from ._base import LieGroup, wrap
-from ._common import as_float_array, freeze
+from ._common import as_float_array, freeze, slots_getstate, slots_setstate
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
@@ -71,6 +71,9 @@ class Interpolator(Generic[_G]):
     """
 
     __slots__ = ("_delta", "_dt", "_elements", "_params", "_times")
+    # pickling at every protocol, read-only arrays kept read-only
+    __getstate__ = slots_getstate
+    __setstate__ = slots_setstate
 
     def __init__(self, times: ArrayLike, elements: _G) -> None:
         if not isinstance(elements, LieGroup):

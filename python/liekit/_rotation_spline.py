@@ -14,7 +14,7 @@ import numpy as np
 
 from . import _core
 from ._base import wrap
-from ._common import as_float_array, freeze
+from ._common import as_float_array, freeze, slots_getstate, slots_setstate
 from ._so3 import SO3
 
 if TYPE_CHECKING:
@@ -113,6 +113,9 @@ class RotationSpline:
     """
 
     __slots__ = ("times", "rotations", "_q", "_coeffs")
+    # pickling at every protocol, read-only arrays kept read-only
+    __getstate__ = slots_getstate
+    __setstate__ = slots_setstate
 
     times: _FloatArray
     rotations: SO3

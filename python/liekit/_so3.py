@@ -210,6 +210,28 @@ class SO3(LieGroup, group="SO3"):
         return cls.exp(rotvec)
 
     @classmethod
+    def from_mrp(cls, mrp: ArrayLike) -> Self:
+        """Rotations from modified Rodrigues parameters ``p = u tan(θ/4)``.
+
+        ``q = [2p, 1 − ‖p‖²] / (1 + ‖p‖²)``, normalized (Shuster, "A survey of
+        attitude representations", J. Astronaut. Sci. 41(4), 1993, eq. 253;
+        kernel ``quat::from_mrp``). ``‖p‖ > 1`` (the shadow set, angles beyond
+        π) is the same rotation with ``w < 0`` (evaluated through the shadow
+        ``−p/‖p‖²``, so no square overflows). float32 stays float32.
+
+        Parameters
+        ----------
+        mrp : array_like, shape (..., 3)
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or a NaN or infinite entry (index of the first bad
+            vector).
+        """
+        return wrap(cls, call(_core.so3_from_mrp, "MRPs", mrp))
+
+    @classmethod
     def from_axis_angle(cls, axis: ArrayLike, angle: ArrayLike, degrees: bool = False) -> Self:
         """Rotations by ``angle`` about ``axis``.
 
@@ -677,6 +699,14 @@ class SO3(LieGroup, group="SO3"):
         """
         v = _core.log(self._gid, self._q, out)
         return np.rad2deg(v, out=v) if degrees else v
+
+    def as_mrp(self) -> _FloatArray:
+        """Modified Rodrigues parameters ``(..., 3)``: ``p = s v / (1 + s w)``,
+        ``s = sign(w)`` (``+1`` at ``w = 0``), so ``‖p‖ ≤ 1`` (angle in
+        ``[0, π]``; ``‖p‖ = 1`` exactly at π). Shuster 1993, eqs. 250–251;
+        kernel ``quat::to_mrp`` (the denominator is in ``[1, 2]``: no
+        cancellation)."""
+        return _core.so3_as_mrp(self._q)
 
     def as_axis_angle(
         self, degrees: bool = False

@@ -343,7 +343,37 @@ fn so3_canonical<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<
     with_float!(q, "quaternions", T => ops::un::<T, [T; 4], [T; 4], false>(py, q, "quaternions", &[4], &[4], None, None, quat::canonical).map(|a| a.into_any()))
 }
 
+/// Modified Rodrigues parameters `(..., 3)` of unit quaternions `(..., 4)`
+/// (`quat::to_mrp`).
+#[pyfunction]
+fn so3_as_mrp<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    with_float!(q, "quaternions", T => ops::un::<T, [T; 4], [T; 3], false>(py, q, "quaternions", &[4], &[3], None, None, quat::to_mrp).map(|a| a.into_any()))
+}
+
 // ------------------------------------------------------ validating constructors
+
+/// Unit quaternions `(..., 4)` of modified Rodrigues parameters `(..., 3)`
+/// (`quat::from_mrp`); NaN or infinite parameters raise, naming the first bad
+/// index.
+#[pyfunction]
+fn so3_from_mrp<'py>(py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    with_float!(p, "MRPs", T => {
+        let inp = Input::<T>::new(p, "MRPs", &[3])?;
+        let out = new_out::<T>(py, inp.batch, &[4])?;
+        let o = out_slice(&out);
+        let data = inp.data();
+        run(py, inp.len(), || {
+            batch::try_map::<T, 3, 4>(data, o, |v| {
+                if !v.iter().all(|x| x.is_finite()) {
+                    return Err("has a NaN or infinite entry");
+                }
+                Ok(quat::from_mrp(v))
+            })
+        })
+        .map_err(|e| bad("MRPs", inp.batch, e))?;
+        Ok(freeze(out))
+    })
+}
 
 /// Unit quaternions of rotations by `angle (...)` about axis number `axis`.
 #[pyfunction]
@@ -498,6 +528,8 @@ fn get_num_threads() -> usize {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(so3_magnitude, m)?)?;
     m.add_function(wrap_pyfunction!(so3_canonical, m)?)?;
+    m.add_function(wrap_pyfunction!(so3_as_mrp, m)?)?;
+    m.add_function(wrap_pyfunction!(so3_from_mrp, m)?)?;
     m.add_function(wrap_pyfunction!(so3_as_axis_angle, m)?)?;
     m.add_function(wrap_pyfunction!(so3_elemental, m)?)?;
     m.add_function(wrap_pyfunction!(so3_from_axis_angle, m)?)?;

@@ -147,7 +147,16 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     f: impl Fn(&A, &B) -> O + Send + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     type Never<A, B, O> = (fn(&A) -> A, fn(&A, &B) -> O);
-    bin_prepared::<T, A, B, O, A, W>(py, xa, yb, out_tail, out, finite_b, f, None::<Never<A, B, O>>)
+    bin_prepared::<T, A, B, O, A, W>(
+        py,
+        xa,
+        yb,
+        out_tail,
+        out,
+        finite_b,
+        f,
+        None::<Never<A, B, O>>,
+    )
 }
 
 /// [`bin`], with a second form of `f` for one `x` against many `y`:
@@ -179,7 +188,9 @@ fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, c
     if let Some((prepare, g)) = one {
         if x.len() == 1 && n > 1 {
             let pa = prepare(A::from_slice(a));
-            run(py, n, || batch::map_arrays::<T, B, O, W>(b, o, |v| g(&pa, v)));
+            run(py, n, || {
+                batch::map_arrays::<T, B, O, W>(b, o, |v| g(&pa, v))
+            });
             return Ok(out);
         }
     }

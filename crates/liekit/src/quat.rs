@@ -155,6 +155,51 @@ pub fn normalize<T: Real>(q: &[T; 4]) -> Option<Quat<T>> {
     Some([q[0] * inv, q[1] * inv, q[2] * inv, q[3] * inv])
 }
 
+/// Modified Rodrigues parameters `p = u tan(θ/4)` of a unit quaternion:
+/// `p = s v / (1 + s w)` with `s = sign(w)` (`+1` at `w = 0`), so `‖p‖ ≤ 1`
+/// (the angle taken in `[0, π]`; at exactly π, `‖p‖ = 1` and the stored sign
+/// kept). Shuster, "A survey of attitude representations", J. Astronaut. Sci.
+/// 41(4), 1993, eqs. (250)–(251); scipy's `as_mrp`. The denominator is in
+/// `[1, 2]`: no cancellation, each component within 2 rounding errors.
+#[inline(always)]
+pub fn to_mrp<T: Real>(q: &Quat<T>) -> [T; 3] {
+    let s = if q[3] < T::ZERO { -T::ONE } else { T::ONE };
+    let d = T::ONE + s * q[3];
+    [s * q[0] / d, s * q[1] / d, s * q[2] / d]
+}
+
+/// The unit quaternion of modified Rodrigues parameters `p`:
+/// `q = [2p, 1 − ‖p‖²] / (1 + ‖p‖²)` (Shuster 1993, eq. (253)), normalized.
+/// `‖p‖ > 1` (the shadow set, angles beyond π) gives `w < 0`, as the formula
+/// does; it is evaluated as `−q(pˢ)` of the shadow `pˢ = −p/‖p‖²` (an exact
+/// identity of the formula), so no square overflows however large `p` is (the
+/// limit `‖p‖ → ∞` is the identity, `[0, 0, 0, −1]`). Finite input assumed.
+#[inline(always)]
+pub fn from_mrp<T: Real>(p: &[T; 3]) -> Quat<T> {
+    let two = T::ONE + T::ONE;
+    let direct = |p: &[T; 3]| {
+        let n2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        let d = T::ONE + n2;
+        [
+            two * p[0] / d,
+            two * p[1] / d,
+            two * p[2] / d,
+            (T::ONE - n2) / d,
+        ]
+    };
+    let m = p[0].abs().max(p[1].abs()).max(p[2].abs());
+    let q = if m <= T::ONE {
+        direct(p)
+    } else {
+        // pˢ = −p/‖p‖² = −u/(m ‖u‖²) with u = p/m, ‖u‖² ∈ [1, 3]
+        let u = [p[0] / m, p[1] / m, p[2] / m];
+        let k = m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        let qs = direct(&[-u[0] / k, -u[1] / k, -u[2] / k]);
+        [-qs[0], -qs[1], -qs[2], -qs[3]]
+    };
+    normalize(&q).unwrap_or(q)
+}
+
 /// The canonical one of `±q`: `w > 0`, or for `w = 0` the first non-zero of
 /// `x, y, z` positive (scipy's `canonical=True`).
 #[inline(always)]

@@ -209,7 +209,7 @@ class Rotation:
         """Rotations from modified Rodrigues parameters ``p = u tan(θ/4)``.
 
         ``q = [2p, 1 − ‖p‖²] / (1 + ‖p‖²)`` (Shuster, J. Astronaut. Sci. 41(4),
-        1993, eq. 253), vectorized NumPy; ``‖p‖ > 1`` (angles beyond π) give
+        1993, eq. 253; ``liekit.SO3.from_mrp``); ``‖p‖ > 1`` (angles beyond π) give
         ``w < 0``, kept as scipy keeps it.
 
         Parameters
@@ -220,12 +220,7 @@ class Rotation:
         p = _f64(mrp)
         if p.ndim == 0 or p.shape[-1] != 3:
             raise ValueError(f"Expected `mrp` to have shape (..., 3), got {p.shape}")
-        n2 = np.einsum("...i,...i->...", p, p)
-        q = np.empty(p.shape[:-1] + (4,))
-        d = 1.0 + n2
-        q[..., :3] = (2.0 * p) / d[..., None]
-        q[..., 3] = (1.0 - n2) / d
-        return cls._wrap(SO3.from_quat(q))
+        return cls._wrap(SO3.from_mrp(p))
 
     @classmethod
     def from_euler(cls, seq: str, angles: Any, degrees: bool = False) -> Rotation:
@@ -421,10 +416,8 @@ class Rotation:
     def as_mrp(self) -> np.ndarray:
         """Modified Rodrigues parameters ``(..., 3)``: ``p = ±v / (1 ± w)`` with
         the sign that gives ``‖p‖ ≤ 1`` (angle ≤ π); exact at 180° (``w = 0``,
-        ``‖p‖ = 1``). Shuster 1993, eq. 250."""
-        q = self._g.params
-        s = np.where(q[..., 3] < 0, -1.0, 1.0)
-        return (s[..., None] * q[..., :3]) / (1.0 + s * q[..., 3])[..., None]
+        ``‖p‖ = 1``). Shuster 1993, eq. 250; ``liekit.SO3.as_mrp``."""
+        return self._g.as_mrp()
 
     def as_euler(
         self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False

@@ -14,7 +14,8 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .._base import _slots_getstate, _slots_setstate, wrap
+from .._base import wrap
+from .._common import slots_getstate, slots_setstate
 from .._so3 import SO3
 from ._rotation import Rotation
 
@@ -168,8 +169,8 @@ class RotationSpline:
         return out
 
     # every pickle protocol (0 and 1 need __getstate__ for a slotted class)
-    __getstate__ = _slots_getstate
-    __setstate__ = _slots_setstate
+    __getstate__ = slots_getstate
+    __setstate__ = slots_setstate
 
     def __repr__(self) -> str:
         t = self.times

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._common import check_finite, freeze
+from .._common import check_finite, freeze, slots_getstate, slots_setstate
 from .._se2 import SE2
 from .._se3 import SE3
 
@@ -53,6 +53,9 @@ class Trajectory:
     """
 
     __slots__ = ("_t", "_poses")
+    # pickling at every protocol, read-only arrays kept read-only
+    __getstate__ = slots_getstate
+    __setstate__ = slots_setstate
 
     def __init__(self, timestamps: ArrayLike, poses: SE3 | SE2) -> None:
         if not isinstance(poses, (SE3, SE2)):
