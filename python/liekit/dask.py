@@ -178,6 +178,24 @@ def _is_dask(x: Any) -> bool:
     return isinstance(x, da.Array)
 
 
+def _unify_loop_chunks(arrays: list[Any], ncore: list[int]) -> list[Any]:
+    """Rechunk the batch (loop) axes of several Dask arrays to common chunks,
+    broadcasting size-1 axes (what ``blockwise`` does; ``apply_gufunc``
+    refuses differing chunks)."""
+    from dask.array.core import unify_chunks
+
+    loops = [a.ndim - n for a, n in zip(arrays, ncore, strict=True)]
+    nloop = max(loops)
+    letters = [chr(0x100 + k) for k in range(nloop + sum(ncore))]
+    pairs: list[Any] = []
+    extra = nloop
+    for a, lo, n in zip(arrays, loops, ncore, strict=True):
+        index = "".join(letters[nloop - lo : nloop]) + "".join(letters[extra : extra + n])
+        extra += n
+        pairs += [a, index]
+    return list(unify_chunks(*pairs)[1])
+
+
 def gufunc(
     fn: Callable[..., Any],
     signature: str,
@@ -350,6 +368,8 @@ def gufunc(
                             f"(x.rechunk({{{ax - a.ndim}: -1}})) or pass rechunk=True"
                         )
                     arrays[i] = a.rechunk({ax: -1 for ax in split})
+        if lazy and len(arrays) > 1:
+            arrays = _unify_loop_chunks(arrays, [len(c) for c in ins])
         dtypes = declared or [_float_dtype([a.dtype for a in arrays])] * len(outs)
         block = _Blockwise(fn, label, r_ins, r_outs, sizes, dtypes, kwargs)
         if not lazy:
