@@ -48,6 +48,8 @@ except ImportError as _err:  # pragma: no cover - exercised by monkeypatching
 from . import _core
 from ._base import LieGroup
 
+_da: Any = da  # dask is untyped: its functions as Any for mypy --strict
+
 __all__ = [
     "gufunc",
     "as_matrix",
@@ -160,7 +162,7 @@ class _Blockwise:
             if len(got) != len(want) or any(
                 w not in (-1, g) for w, g in zip(want, got, strict=True)
             ):
-                shown = loop + tuple(sizes.get(d, d) for d in core)  # type: ignore[misc]
+                shown = loop + tuple(sizes.get(d, d) for d in core)
                 raise ValueError(
                     f"{self.__name__} returned shape {got} for output {i} on a block of "
                     f"batch shape {loop}; its signature needs {shown}"
@@ -182,8 +184,9 @@ def _unify_loop_chunks(arrays: list[Any], ncore: list[int]) -> list[Any]:
     """Rechunk the batch (loop) axes of several Dask arrays to common chunks,
     broadcasting size-1 axes (what ``blockwise`` does; ``apply_gufunc``
     refuses differing chunks)."""
-    from dask.array.core import unify_chunks
+    from dask.array import core
 
+    unify_chunks: Any = core.unify_chunks
     loops = [a.ndim - n for a, n in zip(arrays, ncore, strict=True)]
     nloop = max(loops)
     letters = [chr(0x100 + k) for k in range(nloop + sum(ncore))]
@@ -338,11 +341,11 @@ def gufunc(
                 f"{label} takes {len(ins)} array argument(s) ({signature}), got {len(args)}"
             )
         lazy = any(_is_dask(a) for a in args)
-        arrays = [
+        arrays: list[Any] = [
             a if _is_dask(a) or isinstance(a, np.ndarray) else np.asarray(_as_array(a))
             for a in args
         ]
-        arrays = [da.asarray(a) if lazy and not _is_dask(a) else a for a in arrays]
+        arrays = [_da.asarray(a) if lazy and not _is_dask(a) else a for a in arrays]
         for i, (a, core, r_core) in enumerate(zip(arrays, ins, r_ins, strict=True)):
             n = len(core)
             if a.ndim < n:
@@ -374,7 +377,7 @@ def gufunc(
         block = _Blockwise(fn, label, r_ins, r_outs, sizes, dtypes, kwargs)
         if not lazy:
             return block(*arrays)
-        return da.apply_gufunc(
+        return _da.apply_gufunc(
             block,
             dask_sig,
             *arrays,
@@ -448,7 +451,8 @@ def _sig(group: type[LieGroup], which: str) -> str:
 
 def _run(kernel: Callable[..., Any], which: str, group: Any, *arrays: Any, rechunk: bool) -> Any:
     g = _check_group(group)
-    return _op(kernel, g, _sig(g, which), bool(rechunk))(*arrays)
+    op: Any = _op
+    return op(kernel, g, _sig(g, which), bool(rechunk))(*arrays)
 
 
 def as_matrix(group: type[LieGroup], params: Any, *, rechunk: bool = False) -> Any:
