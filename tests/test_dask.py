@@ -336,3 +336,19 @@ def test_bad_values_raise_liekit_errors_from_the_workers(client):
     q[7] = np.nan
     with pytest.raises(ValueError, match="NaN or infinite"):
         client.compute(ld.as_matrix(SO3, da.from_array(q, chunks=5))).result()
+
+
+def test_the_docstring_examples_run_and_every_function_is_documented():
+    import doctest
+
+    flags = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
+    result = doctest.testmod(ld, optionflags=flags)
+    assert result.failed == 0 and result.attempted >= 30
+    for name in ld.__all__:
+        doc = getattr(ld, name).__doc__ or ""
+        for section in (
+            "Parameters\n    ----------",
+            "Returns\n    -------",
+            "Examples\n    --------",
+        ):
+            assert section in doc, (name, section)
