@@ -456,10 +456,10 @@ class RigidTransform:
             weights = w
         if axis is not None and not isinstance(axis, (int, tuple)):
             raise ValueError("`axis` must be None, int, or tuple of ints.")
-        if g.ndim == 0:
-            return RigidTransform._wrap(
-                SE3.mean(g[None], weights=None if weights is None else weights[None])
-            )
+        if g.ndim == 0:  # one transform: its own mean
+            g = g.reshape(1)
+            weights = None if weights is None else weights.reshape(1)
+            axis = None
         return RigidTransform._wrap(SE3.mean(g, weights=weights, axis=axis))
 
     def __len__(self) -> int:
@@ -508,11 +508,8 @@ class RigidTransform:
         """``n``-fold composition, for real ``n``: ``exp(n · log(self))``
         (:meth:`liekit.SE3.log` and :meth:`liekit.SE3.exp`); ``n = 0`` the
         identity, ``n = −1`` :meth:`inv`, ``n = 1`` the same transforms."""
-        if isinstance(n, np.ndarray):
-            if n.shape == (1,):
-                n = n[0]
-            elif n.ndim != 0:
-                raise TypeError(f"the exponent must be a scalar, got an array of shape {n.shape}")
+        if isinstance(n, (str, bytes)) or (isinstance(n, np.ndarray) and n.ndim != 0):
+            raise TypeError(f"the exponent must be a real scalar, got {n!r}")
         n = float(n)
         g = self._g
         if n == 0:
