@@ -412,16 +412,17 @@ def _mp_exp_translation(e):
         return np.array([float(x) for x in V * v])
 
 
-@pytest.mark.parametrize("theta", [1e-6, 1e-4, 9e-4, 2e-3, 1e-2, 0.3])
+@pytest.mark.parametrize("theta", [1e-6, 1e-4, 9.99e-4, 1.001e-3, 2e-3, 1e-2, 0.3, 1.0])
 def test_tiny_rotation_exp_accuracy_vs_mpmath(theta):
     """liekit's ``V(ω) v`` is within a few eps of the 50-digit value at every
     angle; scipy switches from a 3-term series to the closed form at
-    θ = 1e-3, where ``(θ − sin θ)/θ³`` loses digits (we only bound it)."""
+    θ = 1e-3, where ``(θ − sin θ)/θ³`` loses digits (93 eps at θ = 1.001e-3;
+    only bounded here)."""
     u = np.array([0.48, -0.6, 0.64])
     e = np.concatenate([theta * u / np.linalg.norm(u), [3.0, -1.0, 2.0]])
     ref = _mp_exp_translation(e)
     got = lks.RigidTransform.from_exp_coords(e).translation
-    assert np.max(np.abs(got - ref)) <= 8 * np.finfo(float).eps * np.max(np.abs(ref))
+    assert np.max(np.abs(got - ref)) <= 2 * np.finfo(float).eps * np.max(np.abs(ref))
     sci = pytest.importorskip("scipy.spatial.transform").RigidTransform
     assert np.max(np.abs(sci.from_exp_coords(e).translation - ref)) < 1e-9
 
