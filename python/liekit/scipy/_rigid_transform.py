@@ -105,6 +105,65 @@ def _scipy_quat(rot: SO3) -> np.ndarray:
     return SO3.from_matrix(rot.as_matrix(), assume_valid=True).params
 
 
+_SCALAR_FIRST = np.array([3, 0, 1, 2, 7, 4, 5, 6])
+
+
+def _dual_from(q: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Dual quaternions ``[q, ½ (t, 0) ⊗ q]`` ``(..., 8)`` from unit
+    quaternions ``q`` ``(..., 4)`` and translations ``t`` ``(..., 3)``
+    (componentwise: plain floats for one element, NumPy for batches)."""
+    if q.ndim == 1:
+        x, y, z, w = q.tolist()
+        a, b, c = t.tolist()
+    else:
+        x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+        a, b, c = t[..., 0], t[..., 1], t[..., 2]
+    # ½ (t, 0) ⊗ q: vector ½ (w t + t × q_v), scalar −½ t · q_v
+    dual = (
+        0.5 * (w * a + b * z - c * y),
+        0.5 * (w * b + c * x - a * z),
+        0.5 * (w * c + a * y - b * x),
+        -0.5 * (a * x + b * y + c * z),
+    )
+    if q.ndim == 1:
+        return np.array([x, y, z, w, *dual])
+    out = np.empty(q.shape[:-1] + (8,))
+    out[..., :4] = q
+    for k in range(4):
+        out[..., 4 + k] = dual[k]
+    return out
+
+
+def _params_from_dual(d: np.ndarray) -> np.ndarray:
+    """SE3 parameters ``[q, t]`` of dual quaternions ``(..., 8)`` (scalar last),
+    normalized as scipy: a zero real part becomes the identity; both parts are
+    divided by ``‖q_r‖``; ``q_d ← q_d − (q_r · q_d) q_r``; ``t = 2 vec(q_d ⊗ q_r*)``."""
+    if d.ndim == 1:
+        rx, ry, rz, rw, dx, dy, dz, dw = d.tolist()
+        n = float(np.sqrt(rx * rx + ry * ry + rz * rz + rw * rw))
+        if n == 0.0:
+            rx, ry, rz, rw, n = 0.0, 0.0, 0.0, 1.0, 1.0
+    else:
+        rx, ry, rz, rw = d[..., 0], d[..., 1], d[..., 2], d[..., 3]
+        dx, dy, dz, dw = d[..., 4], d[..., 5], d[..., 6], d[..., 7]
+        n = np.sqrt(rx * rx + ry * ry + rz * rz + rw * rw)
+        zero = n == 0.0
+        if zero.any():
+            rw = np.where(zero, 1.0, rw)
+            n = np.where(zero, 1.0, n)
+    rx, ry, rz, rw = rx / n, ry / n, rz / n, rw / n
+    dx, dy, dz, dw = dx / n, dy / n, dz / n, dw / n
+    k = rx * dx + ry * dy + rz * dz + rw * dw
+    dx, dy, dz, dw = dx - k * rx, dy - k * ry, dz - k * rz, dw - k * rw
+    # t = 2 (r_w d_v − d_w r_v + r_v × d_v)
+    tx = 2.0 * (rw * dx - dw * rx + ry * dz - rz * dy)
+    ty = 2.0 * (rw * dy - dw * ry + rz * dx - rx * dz)
+    tz = 2.0 * (rw * dz - dw * rz + rx * dy - ry * dx)
+    if d.ndim == 1:
+        return np.array([rx, ry, rz, rw, tx, ty, tz])
+    return np.stack([rx, ry, rz, rw, tx, ty, tz], axis=-1)
+
+
 def _rebuild(params: np.ndarray) -> RigidTransform:
     """Unpickles a RigidTransform from its SE3 parameters, bit for bit."""
     return RigidTransform._wrap(wrap(SE3, freeze(np.array(params, dtype=_F64, order="C"))))
@@ -312,17 +371,7 @@ class RigidTransform:
             raise ValueError(f"Expected `dual_quat` to have shape (..., 8), got {d.shape}.")
         if scalar_first:
             d = d[..., [1, 2, 3, 0, 5, 6, 7, 4]]
-        real, dual = d[..., :4], d[..., 4:]
-        norm = np.sqrt(np.einsum("...i,...i->...", real, real))[..., None]
-        zero = norm == 0.0
-        real = np.where(zero, _LAST_ROW, real) / np.where(zero, 1.0, norm)
-        dual = dual / np.where(zero, 1.0, norm)
-        dual = dual - np.einsum("...i,...i->...", real, dual)[..., None] * real
-        rv, rw = real[..., :3], real[..., 3:]
-        dv, dw = dual[..., :3], dual[..., 3:]
-        t = 2.0 * (rw * dv - dw * rv + np.cross(rv, dv))
-        p = np.concatenate([real, t], axis=-1)
-        return RigidTransform._wrap(SE3.from_params(p))
+        return RigidTransform._wrap(SE3.from_params(_params_from_dual(d)))
 
     @staticmethod
     def identity(
@@ -411,14 +460,8 @@ class RigidTransform:
         scalar_first : bool, optional
             ``[w, x, y, z]`` order for each half instead of ``[x, y, z, w]``.
         """
-        q = _scipy_quat(self._g.rotation())
-        t = self._g.params[..., 4:]
-        rv, rw = q[..., :3], q[..., 3:]
-        dv = 0.5 * (rw * t + np.cross(t, rv))
-        dw = -0.5 * np.einsum("...i,...i->...", t, rv)[..., None]
-        if scalar_first:
-            return np.concatenate([rw, rv, dw, dv], axis=-1)
-        return np.concatenate([q, dv, dw], axis=-1)
+        d = _dual_from(_scipy_quat(self._g.rotation()), self._g.params[..., 4:])
+        return d[..., _SCALAR_FIRST] if scalar_first else d
 
     # ---------------------------------------------------------------- operations
 
