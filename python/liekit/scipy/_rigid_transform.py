@@ -138,6 +138,7 @@ def _params_from_dual(d: np.ndarray) -> np.ndarray:
     """SE3 parameters ``[q, t]`` of dual quaternions ``(..., 8)`` (scalar last),
     normalized as scipy: a zero real part becomes the identity; both parts are
     divided by ``‖q_r‖``; ``q_d ← q_d − (q_r · q_d) q_r``; ``t = 2 vec(q_d ⊗ q_r*)``."""
+    n: Any  # a float for one element, an array for batches
     if d.ndim == 1:
         rx, ry, rz, rw, dx, dy, dz, dw = d.tolist()
         n = float(np.sqrt(rx * rx + ry * ry + rz * rz + rw * rw))
