@@ -290,6 +290,15 @@ def test_mean_axes_and_bad_input():
     same(lambda m: tf(m).mean(weights=-np.ones(7)))
     same(lambda m: tf(m).mean(weights=np.ones(6)))
     same(lambda m: tf(m, E6_ND).mean(axis=[0]))
+    same(lambda m: tf(m, E6_ND).mean(axis=2))
+    same(lambda m: tf(m, E6_ND).mean(axis=()))
+    same(lambda m: tf(m, E6_ND).mean(weights=np.ones((2, 3)), axis=1), rtol=1e-10, atol=1e-10)
+    same(lambda m: tf(m).mean(axis=1))
+    same(lambda m: tf(m).mean(weights=np.zeros(7)))
+    same(lambda m: tf(m, E6[0]).mean(weights=2.0))
+    same(lambda m: tf(m, E6[0]).mean(weights=[2.0]))
+    same(lambda m: tf(m, E6[0]).mean(weights=[2.0, 1.0]))
+    same(lambda m: tf(m, E6[0]).mean(axis=0))
 
 
 # ------------------------------------------------------- batches and properties
@@ -518,3 +527,14 @@ def test_scipy_docstring_examples_run_unchanged(name, doc):
     report: list[str] = []
     result = runner.run(test, out=report.append)
     assert result.failed == 0, "".join(report)
+
+
+def test_documented_differences_of_bad_shapes_and_iterables():
+    with pytest.raises(ValueError, match="shape"):
+        lks.RigidTransform.from_exp_coords(3.0)
+    gen = (x for x in [lks.RigidTransform.identity(2), lks.RigidTransform.identity()])
+    assert lks.RigidTransform.concatenate(gen).shape == (3,)
+    with pytest.raises(ValueError, match="empty"):
+        lks.RigidTransform.from_exp_coords(np.zeros((3, 0, 6))).mean(axis=1)
+    with pytest.raises(IndexError, match="at least one"):
+        lks.RigidTransform.concatenate([])

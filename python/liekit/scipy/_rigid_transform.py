@@ -492,11 +492,15 @@ class RigidTransform:
             w = _float_array(weights, "weights")
             if (w < 0).any():
                 raise ValueError("`weights` must be non-negative.")
-            if w.shape != g.shape:
+            if g.ndim == 0 and w.ndim != 1:  # scipy: one transform is a stack of one here
+                raise ValueError(f"Expected `weights` to be 1 dimensional, got {w.shape}.")
+            if w.shape != (g.shape or (1,)):
                 raise ValueError(
                     f"Expected `weights` to match transform shape, got shape {w.shape} "
                     f"for {g.shape} transformations."
                 )
+            if g.ndim <= 1 and not w.sum() > 0:
+                raise ZeroDivisionError("Weights sum to zero, the mean is undefined.")
             weights = w
         if axis is not None and not isinstance(axis, (int, tuple)):
             raise ValueError("`axis` must be None, int, or tuple of ints.")
