@@ -538,3 +538,18 @@ def test_documented_differences_of_bad_shapes_and_iterables():
         lks.RigidTransform.from_exp_coords(np.zeros((3, 0, 6))).mean(axis=1)
     with pytest.raises(IndexError, match="at least one"):
         lks.RigidTransform.concatenate([])
+
+
+def test_docs_section_example_runs():
+    """The ``## RigidTransform`` section of ``docs/scipy.md`` has a runnable
+    example, and it runs (its ``assert`` lines hold)."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "scipy.md").read_text("utf-8")
+    section = text.split("\n## RigidTransform\n", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"^```python\n(.*?)^```", section, re.S | re.M)
+    assert blocks
+    ns: dict[str, object] = {}
+    for code in blocks:
+        exec(code, ns)  # noqa: S102 - the docs' own example
