@@ -461,11 +461,18 @@ def test_normalize_false_still_gives_rigid_motions():
         lks.RigidTransform(np.diag([1.0, 1.0, -1.0, 1.0]), normalize=False)
 
 
-def test_exact_half_turn_round_trips():
-    """At exactly θ = π both ±π u are correct; liekit returns the exp coords
-    that rebuild the same transform."""
-    for e in ADV[1:5]:
-        a = lks.RigidTransform.from_exp_coords(e)
+def test_exact_half_turns_match_scipy():
+    """At exactly θ = π both ±π u are correct; liekit.scipy picks scipy's, for
+    exp coords and for matrices, on random axes."""
+    u = RNG.normal(size=(500, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    e = np.concatenate([np.pi * u, RNG.normal(size=(500, 3))], axis=1)
+    same(lambda m: tf(m, e).as_exp_coords(), rtol=1e-12, atol=1e-12)
+    mats = tf(lks, e).as_matrix()
+    same(lambda m: m.RigidTransform.from_matrix(mats).as_exp_coords(), rtol=1e-12, atol=1e-12)
+    same(lambda m: m.RigidTransform.from_matrix(mats).rotation)
+    for x in ADV[1:5]:
+        a = lks.RigidTransform.from_exp_coords(x)
         b = lks.RigidTransform.from_exp_coords(a.as_exp_coords())
         np.testing.assert_allclose(b.as_matrix(), a.as_matrix(), atol=1e-14)
 
