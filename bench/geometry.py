@@ -3,7 +3,8 @@ alignment, beside scipy's ``Slerp``, ``RotationSpline``, ``Rotation.mean`` and
 ``Rotation.align_vectors``.
 
 :func:`cases` returns ``{row name: {implementation: zero-argument callable}}``
-for a batch size ``n`` (``liekit`` always; ``scipy`` when it is installed), in
+for a batch size ``n`` (``liekit`` and ``liekit.scipy`` always; ``scipy`` when
+it is installed), in
 the shape of ``run.make_cases``; ``n`` is the number of query times, elements
 or vectors of one call (``n = 1``: one of each).
 """
@@ -12,10 +13,19 @@ from __future__ import annotations
 
 import numpy as np
 
+import liekit.scipy as lks
+
 try:
-    from scipy.spatial.transform import Rotation
+    import scipy.spatial.transform as sst
 except ImportError:  # optional peer
-    Rotation = None
+    sst = None
+
+
+def _apis() -> list:
+    """``[(column, module)]`` of the scipy API's implementations timed: scipy's
+    own (when installed) and ``liekit.scipy`` (the drop-in), the same calls on
+    both."""
+    return ([("scipy", sst)] if sst is not None else []) + [("liekit.scipy", lks)]
 
 
 def _interp_cases(n: int, dt, rng) -> dict:
@@ -46,17 +56,20 @@ def _interp_cases(n: int, dt, rng) -> dict:
             "liekit": lambda: liekit.Interpolator(times, keys)(q)
         },
     }
-    if Rotation is not None and np.dtype(dt) == np.float64:
-        from scipy.spatial.transform import Slerp
-
-        two = Rotation.from_quat(np.stack([a.params.reshape(-1, 4)[0], b.params.reshape(-1, 4)[0]]))
-        rk = Rotation.from_quat(keys.params)
-        s = Slerp(times, rk)
-        rows["SO3 interpolate n pairs (scipy: Slerp 2 keys + n queries)"]["scipy"] = lambda: Slerp(
-            [0.0, 1.0], two
-        )(t)
-        rows["Interpolator n keys, n queries: call"]["scipy"] = lambda: s(q)
-        rows["Interpolator n keys, n queries: build + call"]["scipy"] = lambda: Slerp(times, rk)(q)
+    if np.dtype(dt) == np.float64:
+        for peer, mod in _apis():
+            two = mod.Rotation.from_quat(
+                np.stack([a.params.reshape(-1, 4)[0], b.params.reshape(-1, 4)[0]])
+            )
+            rk = mod.Rotation.from_quat(keys.params)
+            s = mod.Slerp(times, rk)
+            rows["SO3 interpolate n pairs (scipy: Slerp 2 keys + n queries)"][peer] = (
+                lambda mod=mod, two=two: mod.Slerp([0.0, 1.0], two)(t)
+            )
+            rows["Interpolator n keys, n queries: call"][peer] = lambda s=s: s(q)
+            rows["Interpolator n keys, n queries: build + call"][peer] = lambda mod=mod, rk=rk: (
+                mod.Slerp(times, rk)(q)
+            )
     return rows
 
 
@@ -70,35 +83,31 @@ def _spline_cases(n: int, dt, rng) -> dict:
     # times. Its own generator, so the other rows' draws do not depend on it.
     from liekit import SO3, RotationSpline
 
-    try:
-        from scipy.spatial.transform import RotationSpline as ScipyRotationSpline
-    except ImportError:  # optional peer
-        ScipyRotationSpline = None
-    with_scipy = ScipyRotationSpline is not None and dt == np.float64
     g = np.random.default_rng(11)
 
     def walk(k: int):
         t = np.cumsum(g.uniform(0.5, 1.5, k))
         return t, SO3.from_rotvec(np.cumsum(0.3 * g.normal(size=(k, 3)), axis=0)).as_quat()
 
+    apis = _apis() if dt == np.float64 else []
     kt, kq = walk(10)
     spline = RotationSpline(kt, SO3.from_quat(kq).astype(dt))
     tq = kt[0] + (kt[-1] - kt[0]) * g.random(n)
     tq = float(tq[0]) if n == 1 else tq.astype(dt)
-    ref = ScipyRotationSpline(kt, Rotation.from_quat(kq)) if with_scipy else None
+    refs = {peer: mod.RotationSpline(kt, mod.Rotation.from_quat(kq)) for peer, mod in apis}
     for order in (0, 1, 2):
         row = {"liekit": lambda o=order: spline(tq, o)}
-        if ref is not None:
-            row["scipy"] = lambda o=order: ref(tq, o)
+        for peer, ref in refs.items():
+            row[peer] = lambda o=order, ref=ref: ref(tq, o)
         out[f"RotationSpline eval order {order} (10 keys, n queries)"] = row
 
     bt, bq = walk(max(n, 2))
     keys = SO3.from_quat(bq).astype(dt)
     bt_dt = bt.astype(dt)
     row = {"liekit": lambda: RotationSpline(bt_dt, keys)}
-    if with_scipy:
-        rots = Rotation.from_quat(bq)
-        row["scipy"] = lambda: ScipyRotationSpline(bt, rots)
+    for peer, mod in apis:
+        rots = mod.Rotation.from_quat(bq)
+        row[peer] = lambda mod=mod, rots=rots: mod.RotationSpline(bt, rots)
     out["RotationSpline build (n keys)"] = row
 
     # LieBSpline: a cubic SE3 spline over 100 control points at n query times
@@ -128,13 +137,14 @@ def _mean_cases(n: int, dt, rng) -> dict:
         "SO3 mean (chordal, weighted)": {"liekit": lambda: SO3.mean(r, w)},
         "SO3 mean (geodesic)": {"liekit": lambda: SO3.mean(r, method="geodesic")},
     }
-    if Rotation is None or dt != np.float64:
+    if dt != np.float64:
         return cases
-    s = Rotation.from_quat(r.params)
-    # scipy takes weights for a batch only: one rotation as a batch of one
-    s1, w1 = (Rotation.from_quat(r.params[None]), np.atleast_1d(w)) if n == 1 else (s, w)
-    cases["SO3 mean (chordal)"]["scipy"] = s.mean
-    cases["SO3 mean (chordal, weighted)"]["scipy"] = lambda: s1.mean(w1)
+    for peer, mod in _apis():
+        s = mod.Rotation.from_quat(r.params)
+        # scipy takes weights for a batch only: one rotation as a batch of one
+        s1, w1 = (mod.Rotation.from_quat(r.params[None]), np.atleast_1d(w)) if n == 1 else (s, w)
+        cases["SO3 mean (chordal)"][peer] = s.mean
+        cases["SO3 mean (chordal, weighted)"][peer] = lambda s1=s1, w1=w1: s1.mean(w1)
     return cases
 
 
@@ -158,8 +168,9 @@ def _align_cases(n: int, dt, rng) -> dict:
         "SO3 align_vectors": {"liekit": lambda: SO3.align_vectors(a, b)},
         "SE3 align_points": {"liekit": lambda: SE3.align_points(src, dst)},
     }
-    if Rotation is not None and dt == np.float64:
-        out["SO3 align_vectors"]["scipy"] = lambda: Rotation.align_vectors(a, b)
+    if dt == np.float64:
+        for peer, mod in _apis():
+            out["SO3 align_vectors"][peer] = lambda mod=mod: mod.Rotation.align_vectors(a, b)
     return out
 
 

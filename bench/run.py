@@ -4,10 +4,11 @@ Run:  python3 -m pip install ".[bench]" && python3 bench/run.py
       (``--quick`` for a smoke run; ``--no-write`` to leave docs/benchmarks.md alone)
 
 For each operation and batch size N ∈ {1, 1e3, 1e6} it times liekit (float64,
-and float32), scipy's ``Rotation`` / ``RigidTransform``, numpy-quaternion and a
-plain vectorized NumPy formula, all in this process, and prints medians: µs per
-call at N = 1, ns per element otherwise, with the ratio peer / liekit (> 1: liekit
-is faster). At N = 1e6 it also prints
+and float32), scipy's ``Rotation`` / ``RigidTransform``, the same scipy calls on
+``liekit.scipy`` (the drop-in; its ratio is scipy's time over its own),
+numpy-quaternion and a plain vectorized NumPy formula, all in this process, and
+prints medians: µs per call at N = 1, ns per element otherwise, with the ratio
+peer / liekit (> 1: liekit is faster). At N = 1e6 it also prints
 
 * the memory-traffic floor of the memory-bound operations (bytes read + written
   at the copy bandwidth measured in this run) and liekit's ratio to it, with a
@@ -36,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 import liekit
+import liekit.scipy as lks
 from liekit import SE3, SO3
 
 try:
@@ -260,30 +262,10 @@ def _group_cases(n: int, dt):
     for k, f in np_cases.items():
         cases[k]["numpy"] = f
     if Rotation is not None:
-        ra, rb = Rotation.from_quat(q), Rotation.from_quat(q2)
-        ra1 = Rotation.from_quat(q.reshape(-1, 4)[0])
-        sc = {
-            "SO3 exp": lambda: Rotation.from_rotvec(v),
-            "SO3 log": lambda: ra.as_rotvec(),
-            "SO3 compose": lambda: ra * rb,
-            "SO3 inverse": lambda: ra.inv(),
-            "SO3 act N×N": lambda: ra.apply(p),
-            "SO3 act 1×N": lambda: ra1.apply(p),
-            "from_quat+as_matrix": lambda: Rotation.from_quat(q).as_matrix(),
-            "SO3 from_matrix": lambda: Rotation.from_matrix(m),
-            "SO3 from_euler": lambda: Rotation.from_euler("xyz", e),
-            "SO3 as_euler": lambda: ra.as_euler("xyz"),
-        }
-        if RigidTransform is not None:
-            exp_coords = np.concatenate([tau[..., 3:], tau[..., :3]], axis=-1)
-            rta = RigidTransform.from_exp_coords(exp_coords)
-            rtb = RigidTransform.from_exp_coords(exp_coords[..., ::-1].copy())
-            sc["SE3 exp"] = lambda: RigidTransform.from_exp_coords(exp_coords)
-            sc["SE3 log"] = lambda: rta.as_exp_coords()
-            sc["SE3 compose"] = lambda: rta * rtb
-            sc["SE3 act"] = lambda: rta.apply(p)
-        for k, f in sc.items():
+        for k, f in scipy_cases(Rotation, RigidTransform, q, q2, v, p, m, e, tau).items():
             cases[k]["scipy"] = f
+    for k, f in scipy_cases(lks.Rotation, lks.RigidTransform, q, q2, v, p, m, e, tau).items():
+        cases[k]["liekit.scipy"] = f
     if npq is not None:
         qa = npq.from_float_array(q[..., [3, 0, 1, 2]])
         qb = npq.from_float_array(q2[..., [3, 0, 1, 2]])
@@ -302,6 +284,35 @@ def _group_cases(n: int, dt):
         for k, f in nc.items():
             cases[k]["numpy-quaternion"] = f
     return cases
+
+
+def scipy_cases(Rotation, RigidTransform, q, q2, v, p, m, e, tau) -> dict:
+    """The rows of scipy's ``Rotation`` / ``RigidTransform`` API, written once
+    and run on scipy's classes and on ``liekit.scipy``'s (the drop-in): the
+    same user code on both."""
+    ra, rb = Rotation.from_quat(q), Rotation.from_quat(q2)
+    ra1 = Rotation.from_quat(q.reshape(-1, 4)[0])
+    sc = {
+        "SO3 exp": lambda: Rotation.from_rotvec(v),
+        "SO3 log": lambda: ra.as_rotvec(),
+        "SO3 compose": lambda: ra * rb,
+        "SO3 inverse": lambda: ra.inv(),
+        "SO3 act N×N": lambda: ra.apply(p),
+        "SO3 act 1×N": lambda: ra1.apply(p),
+        "from_quat+as_matrix": lambda: Rotation.from_quat(q).as_matrix(),
+        "SO3 from_matrix": lambda: Rotation.from_matrix(m),
+        "SO3 from_euler": lambda: Rotation.from_euler("xyz", e),
+        "SO3 as_euler": lambda: ra.as_euler("xyz"),
+    }
+    if RigidTransform is not None:
+        exp_coords = np.concatenate([tau[..., 3:], tau[..., :3]], axis=-1)
+        rta = RigidTransform.from_exp_coords(exp_coords)
+        rtb = RigidTransform.from_exp_coords(exp_coords[..., ::-1].copy())
+        sc["SE3 exp"] = lambda: RigidTransform.from_exp_coords(exp_coords)
+        sc["SE3 log"] = lambda: rta.as_exp_coords()
+        sc["SE3 compose"] = lambda: rta * rtb
+        sc["SE3 act"] = lambda: rta.apply(p)
+    return sc
 
 
 # bytes read + written per element of the memory-bound operations (float64)
@@ -362,7 +373,7 @@ def run(sizes, budget: float, quick: bool):
         print(s, flush=True)
         lines.append(s)
 
-    peers = ["scipy", "numpy-quaternion", "numpy"]
+    peers = ["scipy", "liekit.scipy", "numpy-quaternion", "numpy"]
     out(f"machine: {machine()}")
     out(f"liekit threads: {liekit.get_num_threads()}")
     missing = [n for n, m in (("scipy", Rotation), ("numpy-quaternion", npq)) if m is None]
@@ -372,7 +383,10 @@ def run(sizes, budget: float, quick: bool):
     for n in sizes:
         unit = "µs per call" if n == 1 else "ns per element"
         out()
-        out(f"### N = {n:,} ({unit}, median; ratio = peer / liekit float64)")
+        out(
+            f"### N = {n:,} ({unit}, median; ratio = peer / liekit float64; "
+            "liekit.scipy column: scipy / liekit.scipy)"
+        )
         out()
         out("| operation | liekit f64 | liekit f32 | " + " | ".join(peers) + " |")
         out("|---|---:|---:|" + "---:|" * len(peers))
@@ -386,10 +400,22 @@ def run(sizes, budget: float, quick: bool):
                 if peer in impls:
                     tp = median_time(impls[peer], n, budget)
                     results[(op, n)][peer] = tp
-                    cells.append(f"{fmt_time(tp, n)} ({tp / t:.1f}×)")
+                    if peer == "liekit.scipy":  # the drop-in: scipy's time over its own
+                        ts = results[(op, n)].get("scipy")
+                        ratio = f" ({ts / tp:.1f}×)" if ts is not None else ""
+                    else:
+                        ratio = f" ({tp / t:.1f}×)"
+                    cells.append(f"{fmt_time(tp, n)}{ratio}")
                 else:
                     cells.append("–")
             out(f"| {op} | " + " | ".join(cells) + " |")
+    slow = [
+        f"{op} at N = {n:,}"
+        for (op, n), r in results.items()
+        if "liekit.scipy" in r and "scipy" in r and r["liekit.scipy"] >= r["scipy"]
+    ]
+    out()
+    out("liekit.scipy (the drop-in) not faster than scipy on: " + (", ".join(slow) or "no row"))
     big = max(sizes)
     if quick or big >= 100_000:
         out()

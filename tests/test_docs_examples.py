@@ -1,4 +1,4 @@
-"""The runnable examples of ``docs/geometry.md`` and ``docs/trajectory.md`` run.
+"""The runnable examples of the docs pages (``PAGES``) and of the README run.
 
 Every fenced ```` ```python ```` block of the page is executed, in page order,
 in one namespace per ``## `` section (a later block of a section may use the
@@ -15,7 +15,7 @@ import pytest
 
 DOCS = pathlib.Path(__file__).resolve().parents[1] / "docs"
 DOC = DOCS / "geometry.md"
-PAGES = ("geometry.md", "trajectory.md")
+PAGES = ("geometry.md", "trajectory.md", "scipy.md", "dask.md")
 _BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
 
 
@@ -38,6 +38,8 @@ SECTIONS = [
 def test_the_pages_have_sections():
     assert sum(page == "geometry.md" for page, _, _ in SECTIONS) >= 8
     assert sum(page == "trajectory.md" for page, _, _ in SECTIONS) >= 6
+    assert sum(page == "scipy.md" for page, _, _ in SECTIONS) >= 5
+    assert sum(page == "dask.md" for page, _, _ in SECTIONS) >= 4
 
 
 @pytest.mark.parametrize("page, title, blocks", SECTIONS, ids=[f"{p}:{t}" for p, t, _ in SECTIONS])

@@ -77,6 +77,33 @@ def test_from_matrix_rotvec_mrp() -> None:
     same(lambda m: m.Rotation.from_quat(PI_Q).as_mrp())
 
 
+def test_from_matrix_projects_what_scipy_projects() -> None:
+    """scipy orthogonalizes any right-handed matrix (its docs): scaled,
+    sheared, random ones; so does liekit.scipy, with the same quaternions.
+    Reflections and singular matrices raise ValueError in both, and a NaN
+    entry numpy's LinAlgError (scipy's SVD fails on it)."""
+    rand = RNG.normal(size=(50, 3, 3))
+    rand[np.linalg.det(rand) < 0] *= -1
+    cases = [
+        np.diag([2.0, 3.0, 4.0]),
+        [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]],
+        rand,
+        rand[:1],
+        np.concatenate([sst.Rotation.from_quat(Q).as_matrix(), rand[:3]]),
+        5.0 * sst.Rotation.from_quat(Q).as_matrix(),
+    ]
+    for m_in in cases:
+        same(lambda m, m_in=m_in: m.Rotation.from_matrix(m_in), atol=1e-12)
+    bad = [np.diag([1.0, 1.0, -1.0]), np.ones((3, 3)), np.zeros((2, 3, 3))]
+    for m_in in bad:
+        same(lambda m, m_in=m_in: m.Rotation.from_matrix(m_in))
+    nan = np.eye(3)
+    nan[0, 0] = np.nan
+    same(lambda m: m.Rotation.from_matrix(nan))
+    with pytest.raises(np.linalg.LinAlgError, match=r"\(1,\) has a NaN"):
+        lks.Rotation.from_matrix(np.stack([np.eye(3), nan]))
+
+
 @pytest.mark.parametrize("seq", SEQS)
 def test_euler(seq: str) -> None:
     a = RNG.uniform(-3, 3, size=(6, 3))

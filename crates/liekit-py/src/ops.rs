@@ -161,8 +161,9 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
 
 /// [`bin`], with a second form of `f` for one `x` against many `y`:
 /// `one = (prepare, g)` computes `prepare(x)` once and then `g(&prepared, y)`
-/// per `y` (an element's matrix once, then one matrix-vector product per
-/// point). Used when `x` holds a single element and the result more than one.
+/// per `y`, which must give the bits of `f(x, y)` (an element's rotation
+/// matrix once, then one matrix-vector product per point). Used when `x`
+/// holds a single element and the result more than one.
 #[allow(clippy::too_many_arguments)]
 fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
     py: Python<'py>,
@@ -1014,7 +1015,7 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    bin_prepared::<G::Scalar, G::Params, G::Point, G::Point, G::Matrix, false>(
+    bin_prepared::<G::Scalar, G::Params, G::Point, G::Point, G::ActPrepared, false>(
         py,
         (x, names(gid).0, &z.p),
         (p, "points", &z.n),
@@ -1023,8 +1024,8 @@ where
         None,
         // (inlining left to the compiler: forcing it measured no faster)
         |q, v| el::<G>(q).act(v),
-        // one element on many points: its matrix once (see `act_by_matrix`)
-        Some((|q: &G::Params| el::<G>(q).to_matrix(), G::act_by_matrix)),
+        // one element on many points: its rotation matrix once (the same bits)
+        Some((|q: &G::Params| el::<G>(q).act_prepare(), G::act_prepared)),
     )
     .map(|a| a.into_any())
 }

@@ -85,6 +85,8 @@ pub trait LieGroup: Copy + Sized {
     /// A `POINT_DIM × POINT_DIM` matrix flattened row-major (the Jacobian of
     /// the action with respect to the point: the rotation matrix).
     type PointJacobian: Array<Self::Scalar>;
+    /// What the action precomputes per element ([`act_prepare`](LieGroup::act_prepare)).
+    type ActPrepared: Copy + Send + Sync;
 
     /// Dimension of the tangent space (degrees of freedom).
     const DOF: usize;
@@ -107,6 +109,12 @@ pub trait LieGroup: Copy + Sized {
     fn inverse(&self) -> Self;
     /// Group action on a point.
     fn act(&self, p: &Self::Point) -> Self::Point;
+    /// What [`act`](LieGroup::act) computes once per element (SO(3): its
+    /// rotation matrix), so one element acting on many points forms it once:
+    /// `act_prepared(&x.act_prepare(), p)` has the bits of `x.act(p)`.
+    fn act_prepare(&self) -> Self::ActPrepared;
+    /// The action from [`act_prepare`](LieGroup::act_prepare)'s result.
+    fn act_prepared(prep: &Self::ActPrepared, p: &Self::Point) -> Self::Point;
 
     /// The stored parameters.
     fn params(&self) -> Self::Params;
@@ -151,33 +159,6 @@ pub trait LieGroup: Copy + Sized {
     #[inline]
     fn left_jacobian_inv(tau: &Self::Tangent) -> Self::Jacobian {
         Self::right_jacobian_inv(&negated(tau))
-    }
-
-    /// The action of the element whose matrix ([`to_matrix`](LieGroup::to_matrix))
-    /// is `m` on `p`: `R p` (SO(n)) or `R p + t` (SE(n)), each coordinate the
-    /// row's products summed left to right, then `+ t`.
-    ///
-    /// For one element acting on many points: the matrix is formed once and
-    /// each point costs `d²` multiply-adds, where [`act`](LieGroup::act) of an
-    /// SO(3) quaternion costs ~30 flops per point. The results differ from
-    /// `act`'s in the last bits (both are within a few eps of the exact
-    /// rotation: `tests/test_accuracy.py`).
-    #[inline(always)]
-    fn act_by_matrix(m: &Self::Matrix, p: &Self::Point) -> Self::Point {
-        let (n, d) = (Self::MATRIX_DIM, Self::POINT_DIM);
-        let (m, p) = (m.as_ref(), p.as_ref());
-        let mut out = Self::Point::zeroed();
-        for (r, o) in out.as_mut().iter_mut().enumerate() {
-            let mut s = m[r * n] * p[0];
-            for c in 1..d {
-                s = s + m[r * n + c] * p[c];
-            }
-            if n > d {
-                s = s + m[r * n + d];
-            }
-            *o = s;
-        }
-        out
     }
 
     /// `self⁻¹ ∘ other`, the motion from `self` to `other`.

@@ -75,7 +75,14 @@ pub fn conj<T: Real>(q: &Quat<T>) -> Quat<T> {
 /// a power-of-two scale, so it is `±∞` only where the exact result overflows.
 #[inline(always)]
 pub fn rotate<T: Real>(q: &Quat<T>, p: &[T; 3]) -> [T; 3] {
-    let y = mat_vec(&rotation_matrix_for_act(q), p);
+    rotate_with(q, &rotation_matrix_for_act(q), p)
+}
+
+/// [`rotate`] with `m = rotation_matrix_for_act(q)` given (formed once for
+/// many points; the same bits).
+#[inline(always)]
+pub fn rotate_with<T: Real>(q: &Quat<T>, m: &Mat3<T>, p: &[T; 3]) -> [T; 3] {
+    let y = mat_vec(m, p);
     if y[0].is_finite() && y[1].is_finite() && y[2].is_finite() {
         return y;
     }

@@ -288,6 +288,7 @@ impl<R: SeRotation> LieGroup for Se<R> {
     type Jacobian = R::SeJacobian;
     type ActJacobian = R::SeActJacobian;
     type PointJacobian = R::PointJacobian;
+    type ActPrepared = (R::ActPrepared, R::Point);
     const DOF: usize = R::POINT_DIM + R::DOF;
     const PARAMS: usize = R::PARAMS + R::POINT_DIM;
     const MATRIX_DIM: usize = R::POINT_DIM + 1;
@@ -331,6 +332,15 @@ impl<R: SeRotation> LieGroup for Se<R> {
     #[inline(always)]
     fn act(&self, p: &R::Point) -> R::Point {
         add(&self.r.act(p), &self.t, R::Scalar::ONE)
+    }
+    /// The rotation's prepared action and the translation.
+    #[inline(always)]
+    fn act_prepare(&self) -> Self::ActPrepared {
+        (self.r.act_prepare(), self.t)
+    }
+    #[inline(always)]
+    fn act_prepared((r, t): &Self::ActPrepared, p: &R::Point) -> R::Point {
+        add(&R::act_prepared(r, p), t, R::Scalar::ONE)
     }
     /// `X⁻¹ Y = (R_Xᵀ R_Y, R_Xᵀ (t_Y − t_X))`: the translations are subtracted
     /// first (one rounding, relative to the difference) and rotated once,

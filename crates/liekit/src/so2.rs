@@ -126,6 +126,7 @@ impl<T: Real> LieGroup for So2<T> {
     type Jacobian = [T; 1];
     type ActJacobian = [T; 2];
     type PointJacobian = [T; 4];
+    type ActPrepared = [T; 2];
     const DOF: usize = 1;
     const PARAMS: usize = 2;
     const MATRIX_DIM: usize = 2;
@@ -160,6 +161,15 @@ impl<T: Real> LieGroup for So2<T> {
     #[inline]
     fn act(&self, p: &[T; 2]) -> [T; 2] {
         rotate(&self.z, p)
+    }
+    /// `[cos θ, sin θ]` itself (the rotation is that cheap).
+    #[inline(always)]
+    fn act_prepare(&self) -> [T; 2] {
+        self.z
+    }
+    #[inline(always)]
+    fn act_prepared(z: &[T; 2], p: &[T; 2]) -> [T; 2] {
+        rotate(z, p)
     }
     #[inline]
     fn params(&self) -> [T; 2] {

@@ -363,6 +363,7 @@ impl<T: Real> LieGroup for So3<T> {
     type Jacobian = [T; 9];
     type ActJacobian = [T; 9];
     type PointJacobian = [T; 9];
+    type ActPrepared = (quat::Quat<T>, [[T; 3]; 3]);
     const DOF: usize = 3;
     const PARAMS: usize = 4;
     const MATRIX_DIM: usize = 3;
@@ -408,6 +409,15 @@ impl<T: Real> LieGroup for So3<T> {
     #[inline(always)]
     fn act(&self, p: &[T; 3]) -> [T; 3] {
         quat::rotate(&self.q, p)
+    }
+    /// The quaternion and `quat::rotation_matrix_for_act` of it.
+    #[inline(always)]
+    fn act_prepare(&self) -> Self::ActPrepared {
+        (self.q, quat::rotation_matrix_for_act(&self.q))
+    }
+    #[inline(always)]
+    fn act_prepared((q, m): &Self::ActPrepared, p: &[T; 3]) -> [T; 3] {
+        quat::rotate_with(q, m, p)
     }
     #[inline(always)]
     fn params(&self) -> [T; 4] {

@@ -21,7 +21,7 @@ from .._base import wrap
 from .._common import freeze
 from .._se3 import SE3
 from .._so3 import SO3
-from ._rotation import Rotation
+from ._rotation import Rotation, _first_bad, _orthogonalized
 
 __all__ = ["RigidTransform"]
 
@@ -45,13 +45,6 @@ def _float_array(x: Any, name: str) -> np.ndarray:
         except (TypeError, ValueError) as e:
             raise ValueError(f"`{name}` must be an array of real numbers: {e}") from None
     return a.astype(_F64, copy=False)
-
-
-def _first_bad(mask: np.ndarray) -> tuple[int, ...]:
-    """The index of the first true entry of ``mask`` (``()`` for a 0-d mask)."""
-    if mask.ndim == 0:
-        return ()
-    return tuple(int(i) for i in np.argwhere(mask)[0])
 
 
 def _se3_from_matrix(m: np.ndarray) -> SE3:
@@ -78,13 +71,6 @@ def _se3_from_matrix(m: np.ndarray) -> SE3:
         raise np.linalg.LinAlgError(
             f"rotation block of transformation matrix {idx} has a NaN or infinite entry"
         )
-    det = np.linalg.det(r)
-    if (det <= 0).any():
-        idx = _first_bad(det <= 0)
-        raise ValueError(
-            f"Non-positive determinant (left-handed or null coordinate frame) in "
-            f"rotation matrix {idx}: {r[idx]}."
-        )
     t = m[..., :3, 3]
     if not np.isfinite(t).all():
         idx = _first_bad(~np.isfinite(t).all(axis=-1))
@@ -92,9 +78,8 @@ def _se3_from_matrix(m: np.ndarray) -> SE3:
             f"translation of transformation matrix {idx} has a NaN or infinite entry "
             "(liekit.scipy refuses non-finite input)"
         )
-    u, _, vt = np.linalg.svd(r)
     p = m.copy()
-    p[..., :3, :3] = u @ vt
+    p[..., :3, :3] = _orthogonalized(r)
     return SE3.from_matrix(p)
 
 

@@ -100,6 +100,31 @@ def _order(order: object) -> bool:
     )
 
 
+def _first_bad(mask: np.ndarray) -> tuple[int, ...]:
+    """The index of the first true entry of ``mask`` (``()`` for a 0-d mask)."""
+    if mask.ndim == 0:
+        return ()
+    return tuple(int(i) for i in np.argwhere(mask)[0])
+
+
+def _orthogonalized(r: np.ndarray) -> np.ndarray:
+    """scipy's ``from_matrix`` rules for finite 3×3 blocks ``(..., 3, 3)`` that
+    liekit's projection refused (far from orthogonal, or ``det ≤ 0``): a
+    ``det ≤ 0`` block raises ``ValueError`` with scipy's message; the others
+    become their polar factor ``U Vᵀ`` (SVD ``r = U Σ Vᵀ``), the rotation
+    nearest in the Frobenius norm: the orthogonal Procrustes solution scipy's
+    docs cite (Schönemann, Psychometrika 31(1), 1966)."""
+    det = np.linalg.det(r)
+    if (det <= 0).any():
+        idx = _first_bad(det <= 0)
+        raise ValueError(
+            f"Non-positive determinant (left-handed or null coordinate frame) in "
+            f"rotation matrix {idx}: {r[idx]}."
+        )
+    u, _, vt = np.linalg.svd(r)
+    return u @ vt
+
+
 class Rotation:
     """Rotations in 3 dimensions, with the API of ``scipy.spatial.transform.Rotation``.
 
@@ -168,10 +193,12 @@ class Rotation:
         """Rotations from 3×3 matrices (``liekit.SO3.from_matrix``).
 
         The quaternion nearest to ``M`` in the Frobenius norm (Bar-Itzhack,
-        J. Guidance 23(6), 2000), so slightly non-orthogonal input is
-        projected, as by scipy. liekit refuses matrices with ``det ≤ 0`` or
-        far from orthogonal (``max |MᵀM − I| > 0.1``) with ``ValueError``,
-        where scipy returns the rotation nearest to a meaningless input.
+        J. Guidance 23(6), 2000), so non-orthogonal input is projected, as by
+        scipy: near-orthogonal matrices by liekit's kernel, others (scaled
+        or sheared ones, ``max |MᵀM − I| > 0.1``) through the polar factor of
+        their SVD. ``det ≤ 0`` raises ``ValueError`` (as scipy); a NaN or
+        infinite entry raises ``numpy.linalg.LinAlgError`` (a ``ValueError``;
+        scipy's SVD raises it for NaN).
 
         Parameters
         ----------
@@ -183,7 +210,20 @@ class Rotation:
         m = _f64(matrix)
         if m.ndim < 2 or m.shape[-2:] != (3, 3):
             raise ValueError(f"Expected `matrix` to have shape (..., 3, 3), got {m.shape}")
-        return cls._wrap(SO3.from_matrix(m, assume_valid=assume_valid))
+        try:
+            return cls._wrap(SO3.from_matrix(m, assume_valid=assume_valid))
+        except ValueError:
+            if assume_valid:
+                raise
+        # liekit refused: a non-finite matrix, or one scipy still projects
+        bad = ~np.isfinite(m).all(axis=(-2, -1))
+        if bad.any():
+            idx = _first_bad(bad)
+            raise np.linalg.LinAlgError(
+                f"rotation matrix{f' {idx}' if idx else ''} has a NaN or infinite entry "
+                "(liekit.scipy refuses non-finite input)"
+            )
+        return cls._wrap(SO3.from_matrix(_orthogonalized(m)))
 
     @classmethod
     def from_rotvec(cls, rotvec: Any, degrees: bool = False) -> Rotation:
