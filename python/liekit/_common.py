@@ -159,3 +159,22 @@ def slots_setstate(self: Any, state: dict[str, Any]) -> None:
         freeze(values[name])
     for name, value in values.items():
         object.__setattr__(self, name, value)
+
+
+def check_key_times(t: np.ndarray, order: str = "times must be strictly increasing") -> np.ndarray:
+    """The steps ``np.diff(t)`` of key times ``t`` (float64, 1-D) that are
+    finite and strictly increasing, else a ``ValueError`` naming the first bad
+    index (``order`` opens the message of a time not greater than the one
+    before)."""
+    bad = ~np.isfinite(t)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ValueError(f"times[{i}] = {t[i]} is not finite")
+    dt = np.diff(t)
+    bad = ~(dt > 0)
+    if bad.any():
+        i = int(np.argmax(bad)) + 1
+        raise ValueError(
+            f"{order}: times[{i}] = {t[i]} is not greater than times[{i - 1}] = {t[i - 1]}"
+        )
+    return dt

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _core
 from ._base import LieGroup, wrap
-from ._common import as_float_array, freeze, slots_getstate, slots_setstate
+from ._common import as_float_array, check_key_times, freeze, slots_getstate, slots_setstate
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
@@ -94,18 +94,7 @@ class Interpolator(Generic[_G]):
         if t.shape[0] != n:
             raise ValueError(f"got {t.shape[0]} times for {n} key frames")
         t = np.array(t, dtype=np.float64)  # a private copy
-        bad = ~np.isfinite(t)
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise ValueError(f"times[{i}] = {t[i]} is not finite")
-        dt = np.diff(t)
-        bad = ~(dt > 0)
-        if bad.any():
-            i = int(np.argmax(bad)) + 1
-            raise ValueError(
-                f"times must be strictly increasing: times[{i}] = {t[i]} is not greater "
-                f"than times[{i - 1}] = {t[i - 1]}"
-            )
+        dt = check_key_times(t)
         gid = type(elements)._gid
         q = elements.params
         # δᵢ = Log(Xᵢ⁻¹ Xᵢ₊₁) = Xᵢ₊₁ ⊖ Xᵢ, with a zero row for the last key

@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import _core
 from .._base import wrap
-from .._common import slots_getstate, slots_setstate
+from .._common import check_key_times, slots_getstate, slots_setstate
 from .._so3 import SO3
 from ._rotation import Rotation
 
@@ -107,18 +107,7 @@ class Slerp:
                 "Expected number of rotations to be equal to number of timestamps given, "
                 f"got {n} rotations and {t.shape[0]} timestamps."
             )
-        bad = ~np.isfinite(t)
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise ValueError(f"times[{i}] = {t[i]} is not finite")
-        dt = np.diff(t)
-        bad = ~(dt > 0)
-        if bad.any():
-            i = int(np.argmax(bad)) + 1
-            raise ValueError(
-                "Times must be in strictly increasing order: "
-                f"times[{i}] = {t[i]} is not greater than times[{i - 1}] = {t[i - 1]}"
-            )
+        dt = check_key_times(t, "Times must be in strictly increasing order")
         q = g._q
         p = q[:-1]
         self._p = p
