@@ -2,8 +2,9 @@
 
 Every method maps onto one or a few batch kernels of :class:`liekit.SO3`
 (``from_quat``, ``exp``/``log``, ``@``, ``act``, ``inverse``, ``as_euler``,
-``mean``, ``align_vectors``, ...). Davenport angles and modified Rodrigues
-parameters have no kernel; they are vectorized NumPy around those kernels.
+``mean``, ``align_vectors``, ``from_mrp``/``as_mrp``, ...). Davenport angles
+have no kernel of their own: they are vectorized NumPy around the Euler
+kernel.
 Results are float64 always (as scipy's). See ``docs/scipy.md``.
 """
 
@@ -618,7 +619,7 @@ class Rotation:
         ``Σ wᵢ qᵢ qᵢᵀ``, Markley et al. 2007), over ``axis`` (default all)."""
         g = self._g
         if g.shape == ():
-            g = g[None] if False else SO3.from_quat(g.params[None])
+            g = g.reshape(1)
         if g.shape[0] == 0:
             raise ValueError("Mean of an empty rotation set is undefined.")
         if axis is not None and not isinstance(axis, (int, tuple)):
@@ -654,7 +655,7 @@ class Rotation:
         p = self._g
         single = p.shape == ()
         if single:
-            p = SO3.from_quat(p.params[None])
+            p = p.reshape(1)
         lg = SO3.identity((1,)) if left is None else left._g.reshape(-1)
         rg = SO3.identity((1,)) if right is None else right._g.reshape(-1)
         prod = lg.reshape(-1, 1, 1) @ p.reshape(1, -1, 1) @ rg.reshape(1, 1, -1)
@@ -705,7 +706,9 @@ class Rotation:
             raise TypeError("Single rotation is not subscriptable.")
         if not isinstance(value, Rotation):
             raise TypeError("value must be a Rotation object")
-        g = SO3.from_quat(self._g.params)  # a private copy to write into
+        # a new element (it may share its parameters: item assignment copies
+        # them before writing), so an SO3 shared with others is never changed
+        g = wrap(SO3, self._g.params)
         g[indexer] = value._g
         self._g = g
 
