@@ -684,3 +684,34 @@ def test_short_sequence_non_finite_angles(seq, bad):
         SO3.from_euler(seq, a)
     with pytest.raises(ValueError, match="angles has a NaN or infinite"):
         SO3.from_euler(seq, a[1], degrees=True)
+
+
+@pytest.mark.parametrize("seq", SEQS)
+def test_liekit_scipy_lock_window_keeps_liekit_accuracy(seq):
+    """``liekit.scipy.Rotation.as_euler`` warns in scipy's lock window (the
+    same category) and returns liekit's exact angles: they rebuild the
+    rotation to machine precision at lock and 1e-9 … 5e-8 from it, where
+    scipy's (third angle zeroed in the whole window) are up to ~1e8 eps off.
+    Exactly at lock both set the third angle to zero."""
+    import liekit.scipy as lks
+
+    rng = np.random.default_rng(seed("lks-window", seq))
+    qs = []
+    for delta in (0.0, 1e-9, 1e-8, 5e-8):
+        tp, tm = rng.uniform(-np.pi, np.pi, (2, 100))
+        qs.append(quat_from_halves(seq, np.cos(delta / 2), np.sin(delta / 2), tp, tm))
+        qs.append(quat_from_halves(seq, np.sin(delta / 2), np.cos(delta / 2), tp, tm))
+    q = np.concatenate(qs)
+    with pytest.warns(UserWarning, match="Gimbal lock detected"):
+        angles = lks.Rotation.from_quat(q).as_euler(seq)
+    third = 2  # the last in sequence order, extrinsic or intrinsic (scipy's)
+    at_lock = np.zeros(len(q), bool)
+    at_lock[:200] = True  # the first two blocks: distance 0
+    assert np.all(angles[at_lock, third] == 0.0)  # scipy's convention at lock
+    ours = rebuild_err_eps(SO3.from_quat(q), seq, angles)
+    assert ours.max() <= REBUILD_EPS, ours.max()
+    s = scipy_as_euler(q, seq)
+    theirs = rot_err(q, SO3.from_euler(seq, s).as_quat()) / EPS[np.float64]
+    assert np.all(s[:, third] == 0.0)
+    # scipy off by about the distance from lock (1e-8 rad: ~4.5e7 eps)
+    assert theirs[~at_lock].max() > 1e6

@@ -25,8 +25,8 @@ __all__ = ["Rotation"]
 
 _F64 = np.float64
 _LOCK_MSG = (
-    "Gimbal lock detected. Setting third angle to zero since it is not possible to "
-    "uniquely determine all angles."
+    "Gimbal lock detected. Setting third angle to zero where that is exact; within "
+    "1e-7 rad of lock the first and third angles are ill-determined."
 )
 
 
@@ -51,29 +51,35 @@ def _wrap_params(q: np.ndarray) -> SO3:
 
 
 def _euler(seq: str, q: np.ndarray, suppress: bool) -> np.ndarray:
-    """liekit's Euler kernel with scipy's lock convention: where the middle
-    angle is within 1e-7 of lock, the third angle is set to 0 and folded into
-    the first (``a ± c``, the sign that rebuilds the rotation), which keeps
-    liekit's accuracy; scipy's ``UserWarning`` is warned."""
+    """liekit's Euler kernel (``liekit.SO3.as_euler``) with scipy's lock
+    convention where it is exact.
+
+    Within 1e-7 rad of lock scipy warns and sets the third angle to 0. That
+    rebuilds the rotation only where the rotation is at lock to rounding;
+    farther in the window it is off by up to the distance from lock (1e-7 rad
+    ≈ 4.5e8 eps). So: the same warning (category ``UserWarning``) for the
+    whole window; the third angle folded into the first (``a₁ ± a₃``, the
+    sign that rebuilds) where the folded angles rebuild the rotation within
+    2 eps; elsewhere liekit's exact angles (``tests/test_euler.py``)."""
     angles, mask = _core.so3_as_euler(seq, q, None)
-    if mask.any():
-        if not suppress:
-            warnings.warn(_LOCK_MSG, GimbalLockWarning, stacklevel=3)
-        a = angles[mask]
-        target = SO3.from_quat(q[mask])
-        best = None
-        for sgn in (1.0, -1.0):
-            cand = a.copy()
-            cand[:, 0] = a[:, 0] + sgn * a[:, 2]
-            cand[:, 2] = 0.0
-            cand[:, 0] = (cand[:, 0] + np.pi) % (2 * np.pi) - np.pi
-            err = np.asarray(SO3.from_euler(seq, cand).angle_to(target))
-            if best is None:
-                best, best_err = cand, err
-            else:
-                pick = err < best_err
-                best[pick] = cand[pick]
-        angles[mask] = best
+    if not mask.any():
+        return angles
+    if not suppress:
+        warnings.warn(_LOCK_MSG, GimbalLockWarning, stacklevel=3)
+    a = angles[mask]
+    target = SO3.from_quat(q[mask])
+    best, best_err = a, np.full(len(a), np.inf)
+    for sgn in (1.0, -1.0):
+        cand = a.copy()
+        cand[:, 0] = a[:, 0] + sgn * a[:, 2]
+        cand[:, 2] = 0.0
+        cand[:, 0] = (cand[:, 0] + np.pi) % (2 * np.pi) - np.pi
+        err = np.asarray(SO3.from_euler(seq, cand).angle_to(target))
+        pick = err < best_err
+        best = np.where(pick[:, None], cand, best)
+        best_err = np.where(pick, err, best_err)
+    fold = best_err <= 2 * np.finfo(np.float64).eps
+    angles[mask] = np.where(fold[:, None], best, a)
     return angles
 
 
@@ -464,11 +470,12 @@ class Rotation:
         self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False
     ) -> np.ndarray:
         """Euler angles ``(..., 3)`` in sequence order (``liekit.SO3.as_euler``,
-        Bernardes & Viollet 2022). At exact gimbal lock the third angle is 0
-        and scipy's ``UserWarning`` ("Gimbal lock detected...") is warned for
-        any element within 1e-7 rad of lock; near lock the angles rebuild the
-        rotation to machine precision (scipy zeroes the third angle in the
-        whole 1e-7 window)."""
+        Bernardes & Viollet 2022). Where the rotation is at gimbal lock to
+        rounding the third angle is 0 (scipy's convention) and scipy's
+        ``UserWarning`` ("Gimbal lock detected...") is warned for any element
+        within 1e-7 rad of lock; everywhere the angles rebuild the rotation to
+        machine precision (scipy zeroes the third angle in the whole 1e-7
+        window, which is off by up to 1e-7 rad there)."""
         if not isinstance(seq, str) or len(seq) != 3:
             raise ValueError(f"Expected 3 axes, got {seq!r}.")
         try:
