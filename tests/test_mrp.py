@@ -94,7 +94,7 @@ def test_mrp_round_trip_and_errors():
     g = SO3.random(1000, rng=np.random.default_rng(3))
     assert np.all(SO3.from_mrp(g.as_mrp()).isclose(g))
     assert SO3.from_mrp(np.zeros((2, 0, 3))).shape == (2, 0)
-    with pytest.raises(ValueError, match=r"index \(1,\) has a NaN"):
+    with pytest.raises(ValueError, match=r"MRP vector at index \(1,\) has a NaN"):
         SO3.from_mrp([[0.0, 0.0, 0.0], [np.nan, 0.0, 0.0]])
     with pytest.raises(ValueError, match="shape"):
         SO3.from_mrp([1.0, 2.0])

@@ -370,7 +370,7 @@ fn so3_from_mrp<'py>(py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'
                 Ok(quat::from_mrp(v))
             })
         })
-        .map_err(|e| bad("MRPs", inp.batch, e))?;
+        .map_err(|e| bad("MRP vector", inp.batch, e))?;
         Ok(freeze(out))
     })
 }
