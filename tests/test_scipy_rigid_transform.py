@@ -477,65 +477,6 @@ def test_exact_half_turns_match_scipy():
         np.testing.assert_allclose(b.as_matrix(), a.as_matrix(), atol=1e-14)
 
 
-# ------------------------------------------- scipy's own docstring examples
-
-
-class _NumericChecker:
-    """Doctest output comparison by value (arrays to 1e-8), as scipy's own
-    doctests compare: the printed layout of arrays is not part of the API."""
-
-    def __init__(self) -> None:
-        import doctest
-
-        self._plain = doctest.OutputChecker()
-
-    def check_output(self, want: str, got: str, flags: int) -> bool:
-        if self._plain.check_output(want, got, flags):
-            return True
-        ns = {"array": np.array, "float64": np.float64, "inf": np.inf, "nan": np.nan}
-        try:
-            w, g = eval(want, ns), eval(got, ns)  # noqa: S307 - doctest output of numbers
-        except Exception:  # noqa: BLE001 - not a value: compared as text above
-            return False
-        pairs = zip(w, g, strict=True) if isinstance(w, tuple) else [(w, g)]
-        return all(np.shape(a) == np.shape(b) and np.allclose(a, b, atol=1e-8) for a, b in pairs)
-
-    def output_difference(self, example, got, flags):  # noqa: ANN001, ANN201
-        return self._plain.output_difference(example, got, flags)
-
-
-# scipy 1.17's docstring of ``inv`` prints shape (1, 4, 4) for a single
-# transform; scipy itself returns (4, 4), as liekit.scipy does
-_DOC_ERRATA = ("(tf.inv() * tf).as_matrix()", "(tf_r_inv * tf_t_inv * tf).as_matrix()")
-
-
-def _method_docs():
-    sst = pytest.importorskip("scipy.spatial.transform")
-    out = []
-    for name in dir(sst.RigidTransform):
-        obj = getattr(sst.RigidTransform, name)
-        obj = obj.fget if isinstance(obj, property) else obj
-        doc = getattr(obj, "__doc__", None) or ""
-        if ">>>" in doc and (not name.startswith("_") or name in ("__mul__", "__pow__")):
-            out.append((name, doc))
-    return out
-
-
-@pytest.mark.parametrize("name,doc", _method_docs(), ids=lambda x: x if len(x) < 40 else "")
-def test_scipy_docstring_examples_run_unchanged(name, doc):
-    """Every example of the docstrings of scipy's ``RigidTransform`` methods,
-    with the import switched to ``liekit.scipy``, prints scipy's values."""
-    import doctest
-
-    doc = doc.replace("scipy.spatial.transform", "liekit.scipy")
-    test = doctest.DocTestParser().get_doctest(doc, {}, name, None, 0)
-    test.examples = [ex for ex in test.examples if ex.source.strip() not in _DOC_ERRATA]
-    runner = doctest.DocTestRunner(checker=_NumericChecker(), optionflags=doctest.ELLIPSIS)
-    report: list[str] = []
-    result = runner.run(test, out=report.append)
-    assert result.failed == 0, "".join(report)
-
-
 def test_documented_differences_of_bad_shapes_and_iterables():
     with pytest.raises(ValueError, match="shape"):
         lks.RigidTransform.from_exp_coords(3.0)

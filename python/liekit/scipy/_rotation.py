@@ -387,7 +387,13 @@ class Rotation:
         if random_state is not None:
             if rng is not None:
                 raise TypeError("random_state and rng cannot both be given")
-            rng = random_state
+            # scipy's legacy keyword: an int seeds numpy's RandomState (as
+            # scipy's check_random_state), not a Generator
+            rng = (
+                np.random.RandomState(random_state)
+                if isinstance(random_state, (int, np.integer))
+                else random_state
+            )
         if rng is None or isinstance(rng, (int, np.integer, np.random.SeedSequence)):
             gen = np.random.default_rng(rng)
         elif isinstance(rng, np.random.Generator):
