@@ -102,3 +102,28 @@ def test_stub_matches_the_operation_table():
         ]
         assert names == want, (name, names, want)
         assert defaults == want_defaults, (name, defaults, want_defaults)
+
+
+def test_import_liekit_loads_no_optional_package():
+    """``import liekit`` loads NumPy and liekit's own core only: not scipy,
+    matplotlib or dask (optional extras), nor the subpackages that are loaded
+    on first use (``liekit.trajectory``, ``liekit.scipy``, ``liekit.dask``)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, liekit; "
+        "bad = [m for m in ('scipy', 'matplotlib', 'dask', 'liekit.trajectory', "
+        "'liekit.scipy', 'liekit.dask') if m in sys.modules]; "
+        "print(','.join(bad))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+    # and the lazy names resolve
+    out = subprocess.run(
+        [sys.executable, "-c", "import liekit; print(liekit.Trajectory.__name__)"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert out.stdout.strip() == "Trajectory"

@@ -11,6 +11,8 @@ scipy's Euler-angle rules, principal-value logarithms.
 ()
 """
 
+from typing import TYPE_CHECKING, Any
+
 from ._base import LieGroup
 from ._bspline import LieBSpline
 from ._core import get_num_threads, set_num_threads
@@ -21,9 +23,24 @@ from ._se2 import SE2
 from ._se3 import SE3
 from ._so2 import SO2
 from ._so3 import SO3, GimbalLockWarning
-from .trajectory import Trajectory
 
 __version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from . import trajectory as trajectory
+    from .trajectory import Trajectory
+
+
+def __getattr__(name: str) -> Any:
+    """``liekit.trajectory`` and ``liekit.Trajectory`` on first use (PEP 562):
+    importing liekit does not load the trajectory package (~10 ms)."""
+    if name in ("trajectory", "Trajectory"):
+        import importlib
+
+        mod = importlib.import_module(".trajectory", __name__)
+        return mod if name == "trajectory" else mod.Trajectory
+    raise AttributeError(f"module 'liekit' has no attribute {name!r}")
+
 
 __all__ = [
     "SO2",
