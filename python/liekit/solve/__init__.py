@@ -1,4 +1,17 @@
 """Least squares on Lie groups: pose graphs, g2o files, solvers (issue 14).
 
-Skeleton: filled in by the pose-graph work (``docs/solve.md``).
+* :class:`PoseGraph`: variables that are group elements (SO2, SE2, SO3, SE3),
+  between factors ``e = Log(Z⁻¹ ∘ X_i⁻¹ ∘ X_j)`` and priors ``e = Log(Z⁻¹ ∘ X_i)``
+  added as arrays, fixed variables, the cost ``Σ eᵀΩe`` and :meth:`PoseGraph.solve`
+  (the sparse Gauss–Newton / Levenberg–Marquardt / dogleg solver of the core);
+* :func:`read_g2o`, :func:`write_g2o`, :class:`G2OFileError`: g2o files.
+
+See ``docs/solve.md``.
 """
+
+from __future__ import annotations
+
+from ._g2o import G2OFileError, read_g2o, write_g2o
+from ._graph import PoseGraph, SolveResult
+
+__all__ = ["PoseGraph", "SolveResult", "read_g2o", "write_g2o", "G2OFileError"]
