@@ -188,3 +188,50 @@ def save_evaluation(path: Any, ref: Any, est: Any, result: Any, plane: str = "xy
     errors_over_time(right, result.timestamps, result.errors, result.stats, label=name)
     right.set_title(name)
     fig.savefig(path, dpi=100)
+
+
+# ---------------------------------------------------------------------------
+# Pose graphs (``liekit pgo ... --plot``)
+
+__all__ += ["pose_graph", "save_pose_graph"]
+
+
+def pose_graph(ax: Any, before: Any, after: Any, plane: str = "xy") -> Any:
+    """Draws the positions of a pose graph's vertices before (gray) and after
+    (blue) optimization on ``ax``, each as a line through the vertices in index
+    order (the odometry chain of the benchmark files), projected on ``plane``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    before, after : SE2 or SE3 batch, shape (n,)
+        The elements before and after; positions ``(n, 2)`` or ``(n, 3)``.
+    plane : {"xy", "xz", "yz", "yx", "zx", "zy"}
+
+    Returns
+    -------
+    The line of ``after``.
+    """
+    _matplotlib()
+    p0 = np.asarray(before.translation(), dtype=np.float64).reshape(-1, before.point_dim)
+    p1 = np.asarray(after.translation(), dtype=np.float64).reshape(-1, after.point_dim)
+    i, j = _plane(plane, p1.shape[1])
+    ax.plot(p0[:, i], p0[:, j], color="0.6", lw=0.8, label="initial guess")
+    (line,) = ax.plot(p1[:, i], p1[:, j], color="C0", lw=1.0, label="optimized")
+    ax.set_xlabel(f"{plane[0]} (m)")
+    ax.set_ylabel(f"{plane[1]} (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best")
+    return line
+
+
+def save_pose_graph(path: Any, before: Any, after: Any, plane: str = "xy", title: str = "") -> None:
+    """Saves :func:`pose_graph` of ``before`` and ``after`` to ``path`` (the
+    format from the suffix), drawn with the Agg canvas (no display needed)."""
+    mpl = _matplotlib()
+    fig = mpl.figure.Figure(figsize=(7, 6), layout="constrained")
+    ax = fig.subplots()
+    pose_graph(ax, before, after, plane=plane)
+    if title:
+        ax.set_title(title)
+    fig.savefig(path, dpi=100)

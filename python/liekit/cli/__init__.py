@@ -1,4 +1,5 @@
-"""The ``liekit`` command: ``liekit tour``, ``liekit convert`` and ``liekit eval``.
+"""The ``liekit`` command: ``liekit tour``, ``liekit convert``, ``liekit eval`` and
+``liekit pgo``.
 
 ``liekit tour`` walks through the tutorial '3D rotation and Lie group' (from the
 MathematicalRobotics tutorial) on live numbers. ``liekit convert`` turns one
@@ -12,6 +13,7 @@ representation into the others::
     liekit convert pose 1 2 3 0 0 0.3826834 0.9238795 --to matrix4
     liekit convert matrix4 --file poses.csv --to pose --to euler:ZYX
     liekit eval ape ref.tum est.tum --align --save-results ape.json --plot ape.png
+    liekit pgo intel.g2o --out intel-opt.g2o --solver lm --plot intel.png
 
 Errors in the input print one line, ``liekit: error: <message>``, on stderr and
 exit with status 2 (an output that cannot be written, e.g. to a full disk: status
@@ -31,6 +33,7 @@ import sys
 from ._convert import convert
 from ._eval import evaluate
 from ._parse import CliError, build_parser, one_line, protect_negative_numbers
+from ._pgo import add_pgo_parser, pgo
 from ._tour import tour
 
 __all__ = ["main", "build_parser", "convert", "evaluate", "tour", "CliError"]
@@ -62,6 +65,7 @@ def main(argv=None) -> int:
 def _run(argv: list[str]) -> int:
     """Parses ``argv`` and runs the command; bad arguments or input are reported here."""
     parser, commands = build_parser()
+    commands["pgo"] = add_pgo_parser(parser)
     try:
         if argv and argv[0] in commands:
             args = commands[argv[0]].parse_intermixed_args(protect_negative_numbers(argv[1:]))
@@ -74,6 +78,8 @@ def _run(argv: list[str]) -> int:
             return tour()
         if args.command == "eval":
             return evaluate(args)
+        if args.command == "pgo":
+            return pgo(args)
         return convert(args)
     except CliError as e:
         sys.stderr.write(f"liekit: error: {one_line(e)}\n")
