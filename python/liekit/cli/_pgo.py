@@ -64,9 +64,7 @@ def add_pgo_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
         metavar="TOL",
         help="stop at a relative cost decrease below TOL (1e-10)",
     )
-    p.add_argument(
-        "--robust", choices=("huber", "cauchy"), help="a robust kernel (default: none)"
-    )
+    p.add_argument("--robust", choices=("huber", "cauchy"), help="a robust kernel (default: none)")
     p.add_argument(
         "--robust-delta", type=float, default=1.0, metavar="D", help="kernel threshold (1.0)"
     )
@@ -138,9 +136,7 @@ def pgo(args: argparse.Namespace, out: Any = None) -> int:
     out.write(f"initial cost Σ eᵀΩe: {initial!r}\n")
     out.write(f"final cost Σ eᵀΩe:   {final!r}\n")
     total = float(np.asarray(h["time"])[-1]) if len(h["time"]) else 0.0
-    out.write(
-        f"{args.solver}: {status} after {result.iterations} iterations in {total:.3f} s\n"
-    )
+    out.write(f"{args.solver}: {status} after {result.iterations} iterations in {total:.3f} s\n")
     if args.out:
         try:
             write_g2o(args.out, graph, result.x)
