@@ -326,7 +326,7 @@ def test_two_equal_rotation_measurements_meet_at_the_geodesic_midpoint():
     from scipy.spatial.transform import Rotation, Slerp
 
     z1 = SO3.random(rng=4)
-    Z = SO3.concatenate([z1, z1.plus([0.6, -0.5, 0.4])])
+    Z = SO3.concatenate([z1.reshape(1), z1.plus([0.6, -0.5, 0.4]).reshape(1)])
     g = PoseGraph(SO3)
     g.add_variables(SO3.identity(1))
     g.add_prior([0, 0], Z, np.eye(3))
