@@ -359,3 +359,20 @@ def test_consistent_loop_is_solved_to_zero_cost():
     r = g.solve()
     assert r.final_cost <= 1e-16 and r.converged
     np.testing.assert_allclose(r.x.params, X.params, atol=1e-8)
+
+
+# ------------------------------------------------------------ docs/solve.md
+
+
+def test_docs_solve_examples_run():
+    """Every ```python block of docs/solve.md runs, in page order, in one
+    namespace (the solving block asserts only where the binding is built)."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "solve.md").read_text()
+    blocks = re.findall(r"^```python\n(.*?)^```", text, re.S | re.M)
+    assert len(blocks) >= 3
+    ns: dict = {"__name__": "docs_example"}
+    for k, code in enumerate(blocks):
+        exec(compile(code, f"docs/solve.md block {k}", "exec"), ns)  # noqa: S102

@@ -170,8 +170,8 @@ class PoseGraph:
     >>> from liekit import SE2
     >>> from liekit.solve import PoseGraph
     >>> g = PoseGraph(SE2)
-    >>> idx = g.add_variables(SE2.from_xy_theta([[0, 0, 0], [1, 0, 0]]))
-    >>> g.add_between([0], [1], SE2.from_xy_theta([[1, 0, 0]]), np.eye(3))
+    >>> idx = g.add_variables(SE2.from_xy_theta([0, 1], [0, 0], [0, 0]))
+    >>> g.add_between([0], [1], SE2.from_xy_theta([1], [0], [0]), np.eye(3))
     >>> float(g.cost())
     0.0
     """
