@@ -35,9 +35,11 @@ use std::time::Instant;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
 };
+use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use liekit::lie::{identity_jacobian, negated, Array};
@@ -496,11 +498,41 @@ where
     let n = st.n;
     let nnz = st.row_idx.len();
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &st.col_ptr, None, &st.row_idx);
+    // AMD on the block graph (nfree nodes, not nfree·dof), expanded to the
+    // scalar unknowns: cheaper, and every block stays contiguous, so the
+    // supernodes of the factor hold whole variables.
+    let (bcol_ptr, brow_idx) = block_pattern(nfree, &pairs);
+    let mut bfwd = vec![0usize; nfree];
+    let mut binv = vec![0usize; nfree];
+    {
+        let bsym = SymbolicSparseColMatRef::new_checked(nfree, nfree, &bcol_ptr, None, &brow_idx);
+        let mut amd_mem = MemBuffer::new(amd::order_scratch::<usize>(nfree, brow_idx.len()));
+        amd::order(
+            &mut bfwd,
+            &mut binv,
+            bsym,
+            amd::Control::default(),
+            MemStack::new(&mut amd_mem),
+        )
+        .map_err(|e| SolveError(format!("AMD ordering failed: {e:?}")))?;
+    }
+    let fwd: Vec<usize> = (0..n).map(|k| bfwd[k / d] * d + k % d).collect();
+    let inv: Vec<usize> = (0..n).map(|k| binv[k / d] * d + k % d).collect();
     let symbolic: SymbolicCholesky<usize> = factorize_symbolic_cholesky(
         sym,
         Side::Upper,
-        SymmetricOrdering::Amd,
-        CholeskySymbolicParams::default(),
+        SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n)),
+        CholeskySymbolicParams {
+            // SE(3)/SO(3)-sized blocks: supernodal always (measured faster on
+            // parking-garage and sphere2500: 6×6 blocks make wide supernodes);
+            // smaller blocks: faer's flop-ratio heuristic (intel: simplicial)
+            supernodal_flop_ratio_threshold: if d >= 6 {
+                SupernodalThreshold::FORCE_SUPERNODAL
+            } else {
+                SupernodalThreshold::AUTO
+            },
+            ..Default::default()
+        },
     )
     .map_err(|e| SolveError(format!("symbolic factorization failed: {e:?}")))?;
     let mut l_values = vec![0.0f64; symbolic.len_val()];
@@ -691,7 +723,11 @@ where
                     f = fnew;
                     step_norm = sn;
                     accepted = true;
-                    damping *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
+                    damping *= if rho > 0.25 {
+                        0.1
+                    } else {
+                        (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3))
+                    };
                     damping = damping.max(1e-15);
                     nu = 2.0;
                     if df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol {
@@ -803,6 +839,26 @@ where
         history,
         converged,
     })
+}
+
+/// Upper-triangular block pattern (with the diagonal) of `H` as CSC.
+fn block_pattern(nfree: usize, pairs: &[(usize, usize)]) -> (Vec<usize>, Vec<usize>) {
+    let mut cols: Vec<Vec<usize>> = vec![Vec::new(); nfree];
+    for &(r, c) in pairs {
+        if r != usize::MAX {
+            cols[c].push(r);
+        }
+    }
+    let mut col_ptr = vec![0usize];
+    let mut row_idx = Vec::new();
+    for (c, v) in cols.iter_mut().enumerate() {
+        v.sort_unstable();
+        v.dedup();
+        row_idx.extend_from_slice(v);
+        row_idx.push(c);
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
 }
 
 fn norm(v: &[f64]) -> f64 {
