@@ -8,6 +8,7 @@
 mod element;
 mod geometry_py;
 mod ops;
+mod solve_py;
 mod spline_py;
 mod text_py;
 
@@ -542,6 +543,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spline_py::register(m)?;
     geometry_py::register(m)?;
     text_py::register(m)?;
+    solve_py::register(m)?;
     let groups = pyo3::types::PyDict::new(m.py());
     for (name, gid, dof, params, point, matrix) in ops::groups() {
         let d = pyo3::types::PyDict::new(m.py());
