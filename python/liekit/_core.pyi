@@ -270,3 +270,29 @@ __all__ += ["parse_table"]
 def parse_table(
     data: bytes, ncols: int, commas: bool, at_least: bool = False, int_first: bool = False
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64] | None]: ...
+
+# ---- pose-graph optimization (crates/liekit-py/src/solve_py.rs, solver in
+# crates/liekit-solve): between factors e = Log(Z⁻¹ Xi⁻¹ Xj), priors
+# e = Log(Z⁻¹ Xi), cost Σ ρ(eᵀΩe); returns (x (n, P) float64, history) with
+# history keys iteration (int64), cost, step_norm, damping, time,
+# linearize_time, factorize_time (float64), one entry per iteration
+__all__ += ["pgo_solve"]
+
+def pgo_solve(
+    gid: int,
+    x0: NDArray[np.float64],
+    fixed: NDArray[np.bool_],
+    edges: NDArray[np.int64],
+    z: NDArray[np.float64],
+    info: NDArray[np.float64],
+    prior_index: NDArray[np.int64],
+    prior_z: NDArray[np.float64],
+    prior_info: NDArray[np.float64],
+    method: str,
+    max_iterations: int,
+    rel_tol: float,
+    abs_tol: float,
+    robust: str,
+    robust_delta: float,
+    verbose: bool,
+) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]]]: ...
