@@ -24,6 +24,21 @@
 //! positive definite: intel's information matrices span 12 orders of
 //! magnitude) is retried with more damping, never an abort.
 //!
+//! Why faer: it is pure Rust (no BLAS/CHOLMOD system dependency, so the
+//! wheels stay self-contained), actively maintained, and its sparse module
+//! has exactly what a pose-graph solver needs: AMD ordering, a symbolic
+//! Cholesky computed once and reused, and simplicial and supernodal numeric
+//! `LLᵀ` that reports a non-positive pivot as an error instead of aborting.
+//! Only its `std` and `sparse-linalg` features are enabled (no `rayon`,
+//! `rand`, `npy`): a clean build of faer takes about a minute on two cores.
+//! The ordering is computed on the block graph (one node per free variable)
+//! and expanded to the `dof` unknowns of each variable.
+//!
+//! LM's damping update: Nielsen's `λ ← λ·max(1/3, 1 − (2ρ − 1)³)` for
+//! marginal steps (gain ratio `ρ ≤ 1/4`), `λ ← λ/10` for good ones (fewer
+//! iterations on parking-garage and sphere2500); a rejected step multiplies
+//! λ by `ν` (doubling) and refactors without relinearizing.
+//!
 //! Jacobians of the between factor (right perturbations `Xi ⊕ δi`, `Xj ⊕ δj`),
 //! with `E = Z⁻¹ Xi⁻¹ Xj`, `e = Log(E)`:
 //!
@@ -42,7 +57,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
-use liekit::lie::{identity_jacobian, negated, Array};
+use liekit::lie::{negated, Array};
 use liekit::LieGroup;
 use rayon::prelude::*;
 
@@ -367,11 +382,11 @@ impl Structure {
     fn sym_mul(&self, vals: &[f64], x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..self.n {
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                let i = self.row_idx[k];
-                y[i] += vals[k] * x[j];
+            let range = self.col_ptr[j]..self.col_ptr[j + 1];
+            for (&i, &v) in self.row_idx[range.clone()].iter().zip(&vals[range]) {
+                y[i] += v * x[j];
                 if i != j {
-                    y[j] += vals[k] * x[i];
+                    y[j] += v * x[i];
                 }
             }
         }
@@ -435,9 +450,9 @@ where
     // free-variable numbering
     let mut free = vec![usize::MAX; nv];
     let mut nfree = 0;
-    for k in 0..nv {
-        if !p.fixed[k] {
-            free[k] = nfree;
+    for (fk, &is_fixed) in free.iter_mut().zip(&p.fixed) {
+        if !is_fixed {
+            *fk = nfree;
             nfree += 1;
         }
     }
@@ -673,7 +688,6 @@ where
         }
 
         let mut step_norm = 0.0;
-        let mut accepted = false;
         let mut stop = false;
         match opt.method {
             Method::GaussNewton => {
@@ -690,7 +704,6 @@ where
                     let xn = retract(&x, &delta, &free, d);
                     let fnew = cost(p, &xn, opt.robust);
                     step_norm = norm(&delta);
-                    accepted = true;
                     let df = f - fnew;
                     x = xn;
                     let fold = f;
@@ -722,7 +735,6 @@ where
                     x = xn;
                     f = fnew;
                     step_norm = sn;
-                    accepted = true;
                     damping *= if rho > 0.25 {
                         0.1
                     } else {
@@ -804,7 +816,6 @@ where
                             x = xn;
                             f = fnew;
                             step_norm = sn;
-                            accepted = true;
                             if df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol {
                                 converged = true;
                             }
@@ -818,7 +829,6 @@ where
                 }
             }
         }
-        let _ = accepted;
         push(&mut history, it, f, step_norm, damping, lin_time, fac_time);
         if opt.verbose {
             eprintln!(
@@ -944,6 +954,5 @@ fn validate<G: LieGroup<Scalar = f64>>(p: &Problem<G>) -> Result<(), SolveError>
             return Err(SolveError(format!("prior {k}: z or info is not finite")));
         }
     }
-    let _ = identity_jacobian::<G>;
     Ok(())
 }
