@@ -286,3 +286,39 @@ def test_bad_info_and_delta() -> None:
     args[13], args[14] = "huber", -1.0
     with pytest.raises(ValueError, match="robust_delta must be positive"):
         _core.pgo_solve(*args)
+
+
+@pytest.mark.parametrize("method", ["lm", "gn", "dogleg"])
+def test_so3_and_so2_noise_free(method: str) -> None:
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(6)
+    n = 12
+    truth = Rotation.from_rotvec(rng.normal(scale=1.0, size=(n, 3)))
+    edges = np.array([(k, (k + 1) % n) for k in range(n)] + [(0, 6), (3, 9)], dtype=np.int64)
+    z = (truth[edges[:, 0]].inv() * truth[edges[:, 1]]).as_quat()
+    x0 = (truth * Rotation.from_rotvec(rng.normal(scale=0.2, size=(n, 3)))).as_quat()
+    x0[0] = truth[0].as_quat()
+    fixed = np.zeros(n, bool)
+    fixed[0] = True
+    info = np.broadcast_to(np.eye(3), (len(edges), 3, 3)).copy()
+    args = (np.zeros(0, np.int64), np.zeros((0, 4)), np.zeros((0, 3, 3)))
+    x, h = _core.pgo_solve(
+        2, x0, fixed, edges, z, info, *args, method, 50, 1e-12, 0.0, "none", 1.0, False
+    )
+    err = (Rotation.from_quat(x).inv() * truth).magnitude()
+    assert err.max() < 1e-9
+    assert h["cost"][-1] < 1e-18
+    # SO(2): angles on a cycle
+    ang = rng.uniform(-3, 3, n)
+    zz = ang[edges[:, 1]] - ang[edges[:, 0]]
+    a0 = ang + rng.normal(scale=0.2, size=n)
+    a0[0] = ang[0]
+    p = lambda a: np.stack([np.cos(a), np.sin(a)], 1)  # noqa: E731
+    x, h = _core.pgo_solve(
+        0, p(a0), fixed, edges, p(zz), np.ones((len(edges), 1, 1)),
+        np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 1, 1)),
+        method, 50, 1e-12, 0.0, "none", 1.0, False,
+    )  # fmt: skip
+    d = np.angle(np.exp(1j * (np.arctan2(x[:, 1], x[:, 0]) - ang)))
+    assert np.abs(d).max() < 1e-9
