@@ -567,17 +567,26 @@ where
     let mut converged = false;
     let diag_idx: Vec<usize> = (0..n).map(|c| st.diag(c / d, c % d, c % d)).collect();
 
+    // per-edge blocks, allocated once and overwritten every iteration
+    let mut lin: Vec<Linearized<G>> = (0..p.edges.len())
+        .map(|_| Linearized {
+            hii: G::Jacobian::zeroed(),
+            hij: G::Jacobian::zeroed(),
+            hjj: G::Jacobian::zeroed(),
+            bi: G::Tangent::zeroed(),
+            bj: G::Tangent::zeroed(),
+        })
+        .collect();
     for it in 1..=opt.max_iterations {
         // ---- linearize and assemble
         let tl = Instant::now();
-        let lin: Vec<Linearized<G>> = (0..p.edges.len())
-            .into_par_iter()
+        lin.par_iter_mut()
+            .enumerate()
             .with_min_len(256)
-            .map(|k| {
+            .for_each(|(k, l)| {
                 let (i, j) = p.edges[k];
-                linearize_edge(&x[i], &x[j], &p.z[k], &p.info[k], opt.robust)
-            })
-            .collect();
+                *l = linearize_edge(&x[i], &x[j], &p.z[k], &p.info[k], opt.robust);
+            });
         h.iter_mut().for_each(|v| *v = 0.0);
         b.iter_mut().for_each(|v| *v = 0.0);
         let add_diag = |h: &mut [f64], c: usize, m: &[f64]| {
