@@ -6,6 +6,17 @@
 //! A tiny local reader for measurements only (the project's reader is
 //! `liekit.solve.read_g2o`): vertex 0 (or the FIX'ed ones) is held fixed;
 //! OUT, when given, receives one line per vertex with its parameters.
+//! `PGO_EVAL=POSES` scores poses (one `x y θ` or `x y z qx qy qz qw` line per
+//! vertex, e.g. GTSAM's result) with liekit's cost instead of solving.
+//!
+//! Measured (release build, 2 shared cores, load ≈ 2–3; final cost Σ eᵀΩe,
+//! GTSAM 4.3.0's LM result scored with this cost):
+//!
+//! | graph | liekit lm | liekit gn | liekit dogleg | GTSAM lm |
+//! |---|---|---|---|---|
+//! | intel | 9.97e3 (100 it, not converged) | 215.8381211483 (6 it) | 215.8381211484 (20 it) | 6.700e6 (gives up at it 0; GN and dogleg raise IndeterminantLinearSystem) |
+//! | parking-garage | 1.268384799265 (9 it) | 1.268384799265 | 1.268384799265 | 1.268384799265 |
+//! | sphere2500 | 1351.401925852 (7 it) | 1351.401925852 | 1351.401925852 | 1351.401925852 |
 
 use std::collections::HashMap;
 use std::io::Write;
