@@ -356,7 +356,7 @@ def test_consistent_loop_is_solved_to_zero_cost():
     g.add_variables(X.plus(np.random.default_rng(1).normal(size=(5, 3)) * 0.1))
     g.add_between(i, j, X[i].between(X[j]), np.eye(3))
     g.add_prior([0], X[0], np.eye(3) * 100)
-    r = g.solve()
+    r = g.solve(abs_tol=0.0)  # the default stops at a cost of 1e-12
     assert r.final_cost <= 1e-16 and r.converged
     np.testing.assert_allclose(r.x.params, X.params, atol=1e-8)
 
