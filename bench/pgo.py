@@ -287,8 +287,23 @@ def to_params(graph: Graph, out: dict[str, Any]) -> np.ndarray:
 # ---------------------------------------------------------------------------
 
 
-def run_liekit(path: str, method: str = "lm") -> tuple[Any, float, int] | None:
+def run_liekit(
+    path: str, method: str = "lm", details: dict[str, Any] | None = None
+) -> tuple[Any, float, int] | None:
     """THE LIEKIT SLOT: solve ``path`` with ``liekit.solve``; ``None`` when it is not there yet.
+
+    ``liekit.solve.read_g2o(path)``, the first vertex fixed when the file has
+    no ``FIX`` line (the gauge, as for GTSAM and g2o here), then
+    ``graph.solve(method=method)`` with liekit's default stopping rules.
+
+    Parameters
+    ----------
+    path : str
+    method : {"lm", "gn", "dogleg"}
+    details : dict, optional
+        Filled with the time of reading the file and the sums of the
+        solver's ``linearize_time`` and ``factorize_time`` over its
+        iterations, where its history has them.
 
     Returns
     -------
@@ -298,13 +313,25 @@ def run_liekit(path: str, method: str = "lm") -> tuple[Any, float, int] | None:
         solver's iteration count.
     """
     try:
+        from liekit import _core
         from liekit.solve import read_g2o  # type: ignore[attr-defined]
     except ImportError:
         return None
+    if not hasattr(_core, "pgo_solve"):
+        return None
     t0 = time.perf_counter()
     graph = read_g2o(path)
+    t_read = time.perf_counter() - t0
+    if not np.any(graph.fixed):
+        graph.fix([0])
     result = graph.solve(method=method)
     seconds = time.perf_counter() - t0
+    if details is not None:
+        details["load"] = t_read
+        for key in ("linearize_time", "factorize_time"):
+            if key in result.history:
+                details[key] = float(np.sum(result.history[key]))
+        details["status"] = "ok" if result.converged else "not converged"
     return result.x, seconds, int(result.iterations)
 
 
@@ -313,20 +340,23 @@ def _worker_liekit(path: str, method: str) -> dict[str, Any]:
     import liekit  # noqa: F401
 
     t_import = time.perf_counter() - t0
-    run = run_liekit(path, method)
+    details: dict[str, Any] = {}
+    run = run_liekit(path, method, details)
     if run is None:
         return {"status": "liekit.solve not available yet"}
     x, seconds, iterations = run
     g = read_graph(path)  # the file order of the vertices, outside the timed part
     return {
-        "status": "ok",
+        "status": details.get("status", "ok"),
         "import": t_import,
-        "load": float("nan"),
-        "solve": seconds,
+        "load": details.get("load", float("nan")),
+        "solve": seconds - details.get("load", 0.0),
         "iterations": iterations,
         "keys": g.ids.tolist(),
         "x": np.asarray(x.params).tolist(),
         "format": "liekit",
+        "linearize": details.get("linearize_time", float("nan")),
+        "factorize": details.get("factorize_time", float("nan")),
     }
 
 
@@ -555,6 +585,14 @@ def bench_file(
     for s, r in results.items():
         if "check" in r:
             lines.append(f"- {s}: {r['check']}")
+        if "linearize" in r:
+            other = r["solve"] - r["linearize"] - r["factorize"]
+            startup = r["wall"] - r["load"] - r["solve"]
+            lines.append(
+                f"- {s}: where the time goes: start-up + import {startup:.3f} s"
+                f", reading {r['load']:.3f} s, linearization {r['linearize']:.3f} s, ordering + "
+                f"factorization {r['factorize']:.3f} s, the rest {other:.3f} s"
+            )
     lines.append("")
     return lines, results
 
