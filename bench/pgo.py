@@ -80,6 +80,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(os.environ.get("LIEKIT_G2O_DATA", ROOT.parent / "shared" / "data" / "g2o"))
 DATASETS = ["intel.g2o", "parking-garage.g2o", "sphere2500.g2o"]
+#: small public g2o pose graphs shipped in GTSAM's wheel (``gtsam/Data``), for ``--extra``
+EXTRA = ["pose2example.txt", "noisyToyGraph.txt", "pose3example.txt", "pose3example-grid.txt"]
 
 #: every solver configuration, in table order
 SOLVERS = [
@@ -606,6 +608,17 @@ def load_average() -> str:
     return f"load average {one:.2f} / {five:.2f} / {fifteen:.2f} (1/5/15 min) on {cores} cores"
 
 
+def extra_files() -> list[Path]:
+    """The :data:`EXTRA` files of the installed GTSAM wheel (found without importing it)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("gtsam")
+    if spec is None or spec.origin is None:
+        return []
+    data = Path(spec.origin).parent / "Data"
+    return [data / n for n in EXTRA if (data / n).exists()]
+
+
 def main(argv: list[str] | None = None) -> list[str]:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("files", nargs="*", type=Path, help="more g2o files (SE2 or SE3:QUAT)")
@@ -613,6 +626,9 @@ def main(argv: list[str] | None = None) -> list[str]:
         "--quick",
         action="store_true",
         help="only the given files (or the data sets), one run per library",
+    )
+    ap.add_argument(
+        "--extra", action="store_true", help="also GTSAM's bundled small g2o pose graphs"
     )
     ap.add_argument("--solvers", help="comma-separated subset of " + ",".join(SOLVERS))
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds per solver run")
@@ -631,6 +647,8 @@ def main(argv: list[str] | None = None) -> list[str]:
         if (args.quick and args.files)
         else [DATA / n for n in DATASETS] + list(args.files)
     )
+    if args.extra:
+        files += extra_files()
     out = ["## Pose-graph optimization: liekit, GTSAM, g2o", "", f"Before: {load_average()}", ""]
     print("\n".join(out), flush=True)
     ratios: dict[str, list[float]] = {}
@@ -641,18 +659,24 @@ def main(argv: list[str] | None = None) -> list[str]:
         ref_wall = results.get(reference(results), {}).get("wall", math.nan)
         for s, r in results.items():
             if s.startswith("liekit") and "cost" in r and math.isfinite(ref_wall):
-                ratios.setdefault(s, []).append(r["wall"] / ref_wall)
-    tail = []
+                ratios.setdefault(s, []).append((f.name, r["wall"] / ref_wall))
+    tail = ["### liekit's time over GTSAM's (reference as in each table)", ""]
     for s in [s for s in solvers if s.startswith("liekit")]:
         rs = ratios.get(s, [])
-        if rs:
-            gm = math.exp(sum(math.log(r) for r in rs) / len(rs))
-            tail.append(
-                f"- {s}: geometric mean of time / GTSAM's reference time over {len(rs)} "
-                f"files = {gm:.3f} (ratios {', '.join(f'{r:.2f}' for r in rs)})"
-            )
-        else:
+        if not rs:
             tail.append(f"- {s}: no timings (liekit.solve not available or failed)")
+            continue
+        for label, sel in (
+            ("the benchmarks", [r for n, r in rs if n in DATASETS]),
+            ("all files", [r for _, r in rs]),
+        ):
+            if sel:
+                gm = math.exp(sum(math.log(r) for r in sel) / len(sel))
+                tail.append(
+                    f"- {s}, {label}: geometric mean {gm:.3f} over {len(sel)} files, "
+                    f"max {max(sel):.2f}"
+                )
+        tail.append(f"- {s}: ratios " + ", ".join(f"{n} {r:.2f}" for n, r in rs))
     tail += ["", f"After: {load_average()}"]
     print("\n".join(tail), flush=True)
     return out + tail
