@@ -382,7 +382,7 @@ def _worker_gtsam(path: str, variant: str, is3d: bool) -> dict[str, Any]:
     if variant in ("lm", "lm-qr", "lm-ceres", "lm-ceres-1000"):
         params = (
             gtsam.LevenbergMarquardtParams.CeresDefaults()
-            if variant == "lm-ceres"
+            if variant.startswith("lm-ceres")
             else gtsam.LevenbergMarquardtParams()
         )
         if variant == "lm-ceres-1000":
