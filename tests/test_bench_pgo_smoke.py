@@ -125,3 +125,30 @@ def test_quick_run_prints_a_table(tmp_path: Path, pgo: ModuleType, writer, capsy
     # GTSAM's LM lowers the independent cost on a tiny graph
     assert final < pgo.cost(g, g.x0)
     assert "2 × GTSAM error vs this cost" in text
+
+
+def test_gtsam_pose3_logmap_is_liekit_log_halves_swapped() -> None:
+    """GTSAM's Pose3.Logmap is [ω, v]; liekit's SE3 log is [ρ, φ] = [v, ω] (the same full
+    SE(3) logarithm), so the benchmark's cost needs no other conversion."""
+    gtsam = pytest.importorskip("gtsam")
+    import liekit
+
+    rng = np.random.default_rng(5)
+    x = liekit.SE3.exp(rng.normal(0, 1.2, (20, 6)))
+    mats = x.as_matrix()
+    ours = np.asarray(x.log())
+    theirs = np.array([gtsam.Pose3.Logmap(gtsam.Pose3(m)) for m in mats])
+    np.testing.assert_allclose(theirs[:, [3, 4, 5, 0, 1, 2]], ours, rtol=1e-12, atol=1e-12)
+
+
+def test_gtsam_readg2o_permutes_the_information(tmp_path: Path, pgo: ModuleType) -> None:
+    """readG2o turns the file's Ω ([t, q] order) into GTSAM's [ω, v] order: RᵀR = P Ω Pᵀ."""
+    gtsam = pytest.importorskip("gtsam")
+    f = tmp_path / "g.g2o"
+    write_se3(f)
+    g = pgo.read_graph(f)
+    graph, _ = gtsam.readG2o(str(f), True)
+    perm = [3, 4, 5, 0, 1, 2]
+    for k in (0, 5, 10):
+        r = graph.at(k).noiseModel().R()
+        np.testing.assert_allclose(r.T @ r, g.info[k][np.ix_(perm, perm)], rtol=1e-10)
