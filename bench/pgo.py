@@ -29,11 +29,25 @@ Stopping rules (each solver's own, set once here):
 
 - GTSAM: default ``LevenbergMarquardtParams`` / ``GaussNewtonParams`` /
   ``DoglegParams`` (``maxIterations = 100``, ``relativeErrorTol = 1e-5``,
-  ``absoluteErrorTol = 1e-5``), ``CeresDefaults()`` for the Ceres-like LM
-  (diagonal damping, λ in [1e-16, 1e32], 50 iterations; ``-1000``: the same
-  with up to 1000 iterations, for intel, where 50 are far from enough);
-  the gauge is fixed by a prior on the first pose with variances
-  ``1e-6`` (translation) / ``1e-8`` (rotation), as in GTSAM's own g2o examples
+  ``absoluteErrorTol = 1e-5``; LM: multifrontal Cholesky, COLAMD, λ₀ = 1e-5,
+  ×10 per rejected step, λ ≤ 1e5, no diagonal damping); ``lm-qr`` the same
+  with multifrontal QR; ``CeresDefaults()`` for the Ceres-like LM
+  (relative decrease 1e-6, no absolute threshold, diagonal damping, λ₀ = 1e-4,
+  ×2, λ in [1e-16, 1e32], 50 iterations; ``lm-ceres-long``: the same with up
+  to 10000 iterations, because on intel 50 are far from enough: it stops by
+  its relative threshold after ~2600).
+
+  Why GTSAM's default LM gives up on intel at once: intel's information
+  matrices reach 2.7e12 with per-edge condition numbers up to 2.4e11, the
+  multifrontal Cholesky throws ``IndeterminateLinearSystemException`` on the
+  damped system for every λ it tries (1e-5 … 1e4, a damping ``λ I`` that is
+  negligible beside diagonal entries of 1e12), and LM stops when λ passes
+  its bound of 1e5 with 0 iterations; Gauss–Newton and dogleg throw on the
+  first factorization. Diagonal damping (``λ diag(H)``, CeresDefaults) does
+  survive.
+
+  The gauge is fixed by a prior on the first pose with variances
+  ``1e-6`` (translation) / ``1e-8`` (rotation), a prior of the kind GTSAM's g2o examples use
   (``Pose2SLAMExample_g2o.py``, ``Pose3SLAMExample_g2o.py``); the prior is
   left out of every cost reported.
 - g2o: ``SparseOptimizer`` with ``LinearSolverEigen`` (Eigen's sparse
@@ -90,7 +104,7 @@ SOLVERS = [
     "gtsam-lm",
     "gtsam-lm-qr",
     "gtsam-lm-ceres",
-    "gtsam-lm-ceres-1000",
+    "gtsam-lm-ceres-long",
     "gtsam-gn",
     "gtsam-dogleg",
     "g2o-lm",
@@ -379,14 +393,14 @@ def _worker_gtsam(path: str, variant: str, is3d: bool) -> dict[str, Any]:
     else:
         model = gtsam.noiseModel.Diagonal.Variances(np.array([1e-6, 1e-6, 1e-8]))
         with_prior.add(gtsam.PriorFactorPose2(first, initial.atPose2(first), model))
-    if variant in ("lm", "lm-qr", "lm-ceres", "lm-ceres-1000"):
+    if variant in ("lm", "lm-qr", "lm-ceres", "lm-ceres-long"):
         params = (
             gtsam.LevenbergMarquardtParams.CeresDefaults()
             if variant.startswith("lm-ceres")
             else gtsam.LevenbergMarquardtParams()
         )
-        if variant == "lm-ceres-1000":
-            params.setMaxIterations(1000)
+        if variant == "lm-ceres-long":
+            params.setMaxIterations(10000)
         if variant == "lm-qr":
             params.setLinearSolverType("MULTIFRONTAL_QR")
         opt = gtsam.LevenbergMarquardtOptimizer(with_prior, initial, params)
