@@ -81,6 +81,7 @@ import io
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -101,6 +102,8 @@ EXTRA = ["pose2example.txt", "noisyToyGraph.txt", "pose3example.txt", "pose3exam
 SOLVERS = [
     "liekit-lm",
     "liekit-dogleg",
+    "liekit-core-lm",
+    "liekit-core-dogleg",
     "gtsam-lm",
     "gtsam-lm-qr",
     "gtsam-lm-ceres",
@@ -282,7 +285,7 @@ def _from_matrix_rows(graph: Graph, m12: np.ndarray) -> np.ndarray:
 
 def to_params(graph: Graph, out: dict[str, Any]) -> np.ndarray:
     """A worker's raw output as liekit parameters in ``graph.ids`` order."""
-    keys = np.asarray(out["keys"], dtype=np.int64)
+    keys = graph.ids if out["keys"] is None else np.asarray(out["keys"], dtype=np.int64)
     raw = np.asarray(out["x"], dtype=np.float64)
     fmt = out["format"]
     if fmt == "liekit":
@@ -498,8 +501,64 @@ def worker(solver: str, path: str, is3d: bool) -> dict[str, Any]:
     raise ValueError(f"unknown solver {solver!r}")
 
 
+#: the Rust core's example binary (``cargo build --release -p liekit-solve --example pgo_g2o``),
+#: an interim column until the Python binding exists: no Python start-up in its time
+CORE_EXAMPLE = ROOT / "target" / "release" / "examples" / "pgo_g2o"
+
+
+def run_core_example(solver: str, path: Path, timeout: float) -> dict[str, Any]:
+    """Run the Rust core's ``pgo_g2o`` example (``liekit-core-<method>``) on ``path``.
+
+    Its own reader fixes vertex 0 (or the ``FIX`` ones) and uses the core's
+    default tolerances (``rel_tol = 1e-10``, ``abs_tol = 1e-12``, 100
+    iterations); the poses it writes (liekit parameters, file order) are
+    scored here like every other solver's.
+    """
+    if not CORE_EXAMPLE.exists():
+        return {"status": "the pgo_g2o example is not built"}
+    method = solver.rsplit("-", 1)[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "x.txt"
+        t0 = time.perf_counter()
+        try:
+            proc = subprocess.run(
+                [str(CORE_EXAMPLE), str(path), method, str(out)],
+                capture_output=True,
+                text=True,
+                timeout=timeout,
+            )
+        except subprocess.TimeoutExpired:
+            return {"status": f"timeout after {timeout:.0f} s"}
+        wall = time.perf_counter() - t0
+        if proc.returncode != 0 or not out.exists():
+            last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
+            return {"status": f"crashed: {last[:90]}"}
+        x = np.loadtxt(out, ndmin=2)
+    text = proc.stdout
+
+    def field(pattern: str) -> float:
+        m = re.search(pattern, text)
+        return float(m.group(1)) if m else math.nan
+
+    return {
+        "status": "ok" if "converged true" in text else "not converged",
+        "wall": wall,
+        "import": 0.0,
+        "load": field(r"load ([0-9.eE+-]+)s"),
+        "solve": field(r"solve ([0-9.eE+-]+)s"),
+        "iterations": int(field(r"iterations (\d+)")),
+        "linearize": field(r"linearize ([0-9.eE+-]+)s"),
+        "factorize": field(r"factorize\+solve ([0-9.eE+-]+)s"),
+        "x": x.tolist(),
+        "format": "liekit",
+        "keys": None,
+    }
+
+
 def run_solver(solver: str, path: Path, is3d: bool, timeout: float) -> dict[str, Any]:
     """Run ``solver`` on ``path`` in a fresh interpreter; the wall time includes its start-up."""
+    if solver.startswith("liekit-core-"):
+        return run_core_example(solver, path, timeout)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out.json"
         cmd = [
