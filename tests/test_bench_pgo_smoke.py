@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import importlib.util
 import io
+import json
+import subprocess
 import sys
 from pathlib import Path
 from types import ModuleType
@@ -14,6 +16,26 @@ import numpy as np
 import pytest
 
 BENCH = Path(__file__).resolve().parent.parent / "bench"
+
+needs_gtsam = pytest.mark.skipif(
+    importlib.util.find_spec("gtsam") is None, reason="gtsam (a bench extra) not installed"
+)
+needs_peers = pytest.mark.skipif(
+    importlib.util.find_spec("gtsam") is None or importlib.util.find_spec("g2opy") is None,
+    reason="gtsam and g2opy (bench extras) not installed",
+)
+
+
+def in_child(script: str, *args: str) -> object:
+    """Run ``script`` (which prints one JSON value) in a fresh interpreter and return the value.
+
+    GTSAM stays out of pytest's process: a child process inherits its resident size
+    as ``ru_maxrss``, which tests/test_defects.py bounds."""
+    p = subprocess.run(
+        [sys.executable, "-c", script, *args], capture_output=True, text=True, timeout=120
+    )
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
 
 
 def load(name: str = "bench_pgo") -> ModuleType:
@@ -93,24 +115,27 @@ def test_read_graph_rejects_a_short_line(tmp_path: Path, pgo: ModuleType) -> Non
         pgo.read_graph(f)
 
 
+@needs_gtsam
 @pytest.mark.parametrize("writer,is3d", [(write_se2, False), (write_se3, True)])
 def test_cost_is_twice_gtsam_error(tmp_path: Path, pgo: ModuleType, writer, is3d: bool) -> None:
     """The benchmark's cost Σ eᵀΩe equals 2 × GTSAM's graph.error on GTSAM's own reading
     of the file (Pose3: tangent [ω, v] with readG2o's permuted information)."""
-    gtsam = pytest.importorskip("gtsam")
     f = tmp_path / "g.g2o"
     writer(f)
     g = pgo.read_graph(f)
-    graph, initial = gtsam.readG2o(str(f), is3d)
-    expected = 2 * graph.error(initial)
+    script = (
+        "import sys, json, gtsam\n"
+        "graph, initial = gtsam.readG2o(sys.argv[1], sys.argv[2] == '1')\n"
+        "print(json.dumps(2 * graph.error(initial)))"
+    )
+    expected = in_child(script, str(f), "1" if is3d else "0")
     assert pgo.cost(g, g.x0) == pytest.approx(expected, rel=1e-12)
     assert expected > 1.0  # the generated graph is far from its optimum
 
 
+@needs_peers
 @pytest.mark.parametrize("writer", [write_se2, write_se3])
 def test_quick_run_prints_a_table(tmp_path: Path, pgo: ModuleType, writer, capsys) -> None:
-    pytest.importorskip("gtsam")
-    pytest.importorskip("g2opy")
     f = tmp_path / "tiny.g2o"
     writer(f)
     lines = pgo.main(["--quick", str(f), "--timeout", "120"])
@@ -127,28 +152,46 @@ def test_quick_run_prints_a_table(tmp_path: Path, pgo: ModuleType, writer, capsy
     assert "2 × GTSAM error vs this cost" in text
 
 
+@needs_gtsam
 def test_gtsam_pose3_logmap_is_liekit_log_halves_swapped() -> None:
     """GTSAM's Pose3.Logmap is [ω, v]; liekit's SE3 log is [ρ, φ] = [v, ω] (the same full
     SE(3) logarithm), so the benchmark's cost needs no other conversion."""
-    gtsam = pytest.importorskip("gtsam")
     import liekit
 
     rng = np.random.default_rng(5)
     x = liekit.SE3.exp(rng.normal(0, 1.2, (20, 6)))
     mats = x.as_matrix()
     ours = np.asarray(x.log())
-    theirs = np.array([gtsam.Pose3.Logmap(gtsam.Pose3(m)) for m in mats])
+    script = (
+        "import sys, json, numpy as np, gtsam\n"
+        "mats = np.array(json.loads(sys.stdin.read()))\n"
+        "print(json.dumps([list(gtsam.Pose3.Logmap(gtsam.Pose3(m))) for m in mats]))"
+    )
+    p = subprocess.run(
+        [sys.executable, "-c", script],
+        input=json.dumps(mats.tolist()),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert p.returncode == 0, p.stderr
+    theirs = np.array(json.loads(p.stdout))
     np.testing.assert_allclose(theirs[:, [3, 4, 5, 0, 1, 2]], ours, rtol=1e-12, atol=1e-12)
 
 
+@needs_gtsam
 def test_gtsam_readg2o_permutes_the_information(tmp_path: Path, pgo: ModuleType) -> None:
     """readG2o turns the file's Ω ([t, q] order) into GTSAM's [ω, v] order: RᵀR = P Ω Pᵀ."""
-    gtsam = pytest.importorskip("gtsam")
     f = tmp_path / "g.g2o"
     write_se3(f)
     g = pgo.read_graph(f)
-    graph, _ = gtsam.readG2o(str(f), True)
+    script = (
+        "import sys, json, gtsam\n"
+        "graph, _ = gtsam.readG2o(sys.argv[1], True)\n"
+        "rs = [graph.at(k).noiseModel().R() for k in (0, 5, 10)]\n"
+        "print(json.dumps([(r.T @ r).tolist() for r in rs]))"
+    )
+    theirs = np.array(in_child(script, str(f)))
     perm = [3, 4, 5, 0, 1, 2]
-    for k in (0, 5, 10):
-        r = graph.at(k).noiseModel().R()
-        np.testing.assert_allclose(r.T @ r, g.info[k][np.ix_(perm, perm)], rtol=1e-10)
+    for n, k in enumerate((0, 5, 10)):
+        np.testing.assert_allclose(theirs[n], g.info[k][np.ix_(perm, perm)], rtol=1e-10)
