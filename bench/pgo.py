@@ -3,9 +3,11 @@
 
 For each data set (``intel`` SE(2), ``parking-garage`` and ``sphere2500``
 SE(3:QUAT) from ``../shared/data/g2o/``, plus any file given on the command
-line) every solver runs **in a fresh Python process**, so a time includes the
-interpreter's start-up, the import of the solver's package, reading the file
-and optimizing to convergence. The import and load times are measured inside
+line) every solver runs **in a fresh Python process**, so a time (from the
+launch of the process to the end of the solve, measured by the wall clock)
+includes the interpreter's start-up, NumPy and the solver's package, reading
+the file and optimizing to convergence; what the process does afterwards
+(converting its poses for scoring) is not timed. The import and load times are measured inside
 the process and reported beside the total.
 
 Every final estimate is scored with ONE cost function written here, the
@@ -361,6 +363,7 @@ def _worker_liekit(path: str, method: str) -> dict[str, Any]:
     t_import = time.perf_counter() - t0
     details: dict[str, Any] = {}
     run = run_liekit(path, method, details)
+    t_done = time.time()
     if run is None:
         return {"status": "liekit.solve not available yet"}
     x, seconds, iterations = run
@@ -375,6 +378,7 @@ def _worker_liekit(path: str, method: str) -> dict[str, Any]:
         "x": np.asarray(x.params).tolist(),
         "format": "liekit",
         "linearize": details.get("linearize_time", float("nan")),
+        "t_done": t_done,
         "factorize": details.get("factorize_time", float("nan")),
     }
 
@@ -420,6 +424,7 @@ def _worker_gtsam(path: str, variant: str, is3d: bool) -> dict[str, Any]:
         status = "error: " + " ".join(str(exc).split())[:90]
         result = opt.values()
     t_solve = time.perf_counter() - t2
+    t_done = time.time()
     keys = np.array(list(result.keys()), dtype=np.int64)
     if is3d:
         x, fmt = gtsam.utilities.extractPose3(result), "m12"
@@ -436,6 +441,7 @@ def _worker_gtsam(path: str, variant: str, is3d: bool) -> dict[str, Any]:
         "format": fmt,
         "gtsam_error_initial": float(graph.error(initial)),
         "gtsam_error": float(graph.error(result)),
+        "t_done": t_done,
     }
 
 
@@ -472,6 +478,7 @@ def _worker_g2o(path: str, variant: str, is3d: bool) -> dict[str, Any]:
     opt.initialize_optimization()
     iterations = int(opt.optimize(MAX_ITERATIONS))
     t_solve = time.perf_counter() - t2
+    t_done = time.time()
     # outside the timed part: one call per vertex (g2opy has no batch accessor)
     verts = opt.vertices()
     keys = np.array(sorted(verts), dtype=np.int64)
@@ -486,6 +493,7 @@ def _worker_g2o(path: str, variant: str, is3d: bool) -> dict[str, Any]:
         "x": x.tolist(),
         "format": "xyzq" if is3d else "xyt",
         "g2o_chi2": float(opt.chi2()),
+        "t_done": t_done,
     }
 
 
@@ -575,17 +583,19 @@ def run_solver(solver: str, path: Path, is3d: bool, timeout: float) -> dict[str,
         env["PYTHONPATH"] = os.pathsep.join(
             [str(ROOT / "python")] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])
         )
-        t0 = time.perf_counter()
+        t_launch = time.time()
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
         except subprocess.TimeoutExpired:
             return {"status": f"timeout after {timeout:.0f} s"}
-        wall = time.perf_counter() - t0
         if proc.returncode != 0 or not out.exists():
             last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
             return {"status": f"crashed: {last[:90]}"}
         res: dict[str, Any] = json.loads(out.read_text())
-        res["wall"] = wall
+        # from the launch to the end of the solve: the worker's reporting afterwards
+        # (conversion of its poses, JSON) is not timed
+        if "t_done" in res:
+            res["wall"] = res["t_done"] - t_launch
         return res
 
 
