@@ -120,6 +120,8 @@ QUICK_SOLVERS = ["liekit-lm", "gtsam-lm", "g2o-lm"]
 REFERENCE = "gtsam-lm"
 
 MAX_ITERATIONS = 100
+#: the issue's tolerance on the final cost against GTSAM's
+COST_RTOL = 1e-4
 REL_TOL = 1e-5
 
 
@@ -739,10 +741,12 @@ def main(argv: list[str] | None = None) -> list[str]:
         lines, results = bench_file(f, solvers, args.timeout)
         print("\n".join(lines), flush=True)
         out += lines
-        ref_wall = results.get(reference(results), {}).get("wall", math.nan)
+        ref = results.get(reference(results), {})
+        ref_wall, ref_cost = ref.get("wall", math.nan), ref.get("cost", math.nan)
         for s, r in results.items():
             if s.startswith("liekit") and "cost" in r and math.isfinite(ref_wall):
-                ratios.setdefault(s, []).append((f.name, r["wall"] / ref_wall))
+                at_cost = r["cost"] <= ref_cost * (1 + COST_RTOL)
+                ratios.setdefault(s, []).append((f.name, r["wall"] / ref_wall, at_cost))
     tail = ["### liekit's time over GTSAM's (reference as in each table)", ""]
     for s in [s for s in solvers if s.startswith("liekit")]:
         rs = ratios.get(s, [])
@@ -750,16 +754,21 @@ def main(argv: list[str] | None = None) -> list[str]:
             tail.append(f"- {s}: no timings (liekit.solve not available or failed)")
             continue
         for label, sel in (
-            ("the benchmarks", [r for n, r in rs if n in DATASETS]),
-            ("all files", [r for _, r in rs]),
+            ("the benchmarks", [(r, ok) for n, r, ok in rs if n in DATASETS]),
+            ("all files", [(r, ok) for _, r, ok in rs]),
         ):
             if sel:
-                gm = math.exp(sum(math.log(r) for r in sel) / len(sel))
+                gm = math.exp(sum(math.log(r) for r, _ in sel) / len(sel))
+                bad = sum(not ok for _, ok in sel)
+                note = f"; {bad} of them above GTSAM's cost × (1 + {COST_RTOL:g})" if bad else ""
                 tail.append(
                     f"- {s}, {label}: geometric mean {gm:.3f} over {len(sel)} files, "
-                    f"max {max(sel):.2f}"
+                    f"max {max(r for r, _ in sel):.2f}{note}"
                 )
-        tail.append(f"- {s}: ratios " + ", ".join(f"{n} {r:.2f}" for n, r in rs))
+        tail.append(
+            f"- {s}: ratios "
+            + ", ".join(f"{n} {r:.2f}{'' if ok else ' (cost above GTSAM)'}" for n, r, ok in rs)
+        )
     tail += ["", f"After: {load_average()}"]
     print("\n".join(tail), flush=True)
     return out + tail
