@@ -5,7 +5,6 @@ is built; the tests of the command's plumbing stand a recording fake in for it."
 
 from __future__ import annotations
 
-import os
 import pathlib
 import subprocess
 import sys
@@ -154,9 +153,10 @@ def test_unknown_tags_are_reported_on_stderr(capsys, fake, tmp_path):
 def test_a_subprocess_prints_no_traceback(tmp_path):
     p = tmp_path / "bad.g2o"
     p.write_text("EDGE_SE2 0 1 x 0 0 1 0 0 1 0 1\nVERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
+    # the liekit this test suite imports (installed, or the checkout on
+    # PYTHONPATH): a clean clone's python/ holds no compiled _core
     r = subprocess.run(
-        [sys.executable, "-m", "liekit", "pgo", str(p)], capture_output=True, text=True, env=env
+        [sys.executable, "-m", "liekit", "pgo", str(p)], capture_output=True, text=True
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip() == f"liekit: error: {p}, line 1: EDGE_SE2: 'x' is not a number"
