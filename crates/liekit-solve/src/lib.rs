@@ -698,17 +698,16 @@ where
 
         let mut step_norm = 0.0;
         let mut stop = false;
+        // the stopping rule of an accepted step: a relative cost decrease below
+        // rel_tol, a cost below abs_tol, or a step below step_tol
+        let small_change = |df: f64, fold: f64, f: f64, sn: f64| {
+            df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol
+        };
         match opt.method {
             Method::GaussNewton => {
-                let mut mu = 0.0;
-                while !factor_solve(mu, &neg_b, &mut delta) {
-                    mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
-                    if mu > 1e10 {
-                        stop = true;
-                        break;
-                    }
-                }
-                damping = mu;
+                let mu = least_damped(&mut factor_solve, &neg_b, &mut delta);
+                stop = mu.is_err();
+                damping = mu.unwrap_or_else(|m| m);
                 if !stop {
                     let xn = retract(&x, &delta, &free, d);
                     let fnew = cost(p, &xn, opt.robust);
@@ -717,8 +716,7 @@ where
                     x = xn;
                     let fold = f;
                     f = fnew;
-                    if df.abs() < opt.rel_tol * fold || f <= opt.abs_tol || step_norm < opt.step_tol
-                    {
+                    if small_change(df.abs(), fold, f, step_norm) {
                         converged = true;
                     }
                 }
@@ -751,7 +749,7 @@ where
                     };
                     damping = damping.max(1e-15);
                     nu = 2.0;
-                    if df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol {
+                    if small_change(df, fold, f, sn) {
                         converged = true;
                     }
                     break;
@@ -770,15 +768,8 @@ where
             },
             Method::Dogleg => {
                 // Gauss–Newton step (tiny damping if H is not PD)
-                let mut mu = 0.0;
                 let mut gn = vec![0.0; n];
-                while !factor_solve(mu, &neg_b, &mut gn) {
-                    mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
-                    if mu > 1e10 {
-                        stop = true;
-                        break;
-                    }
-                }
+                stop = least_damped(&mut factor_solve, &neg_b, &mut gn).is_err();
                 if !stop {
                     // Cauchy point along −b: α = bᵀb / bᵀHb
                     st.sym_mul(&h, &b, &mut hv);
@@ -825,7 +816,7 @@ where
                             x = xn;
                             f = fnew;
                             step_norm = sn;
-                            if df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol {
+                            if small_change(df, fold, f, sn) {
                                 converged = true;
                             }
                             break;
@@ -858,6 +849,25 @@ where
         history,
         converged,
     })
+}
+
+/// `factor_solve(μ, rhs, out)` with the least damping μ ∈ {0, 1e-9, 1e-8, …,
+/// 1e10} for which it succeeds (`H + μ diag(H)` positive definite): `Ok(μ)`,
+/// or `Err(μ)` with the first μ beyond 1e10 when none does (Gauss–Newton's
+/// step and dogleg's Gauss–Newton point).
+fn least_damped(
+    factor_solve: &mut impl FnMut(f64, &[f64], &mut [f64]) -> bool,
+    rhs: &[f64],
+    out: &mut [f64],
+) -> Result<f64, f64> {
+    let mut mu = 0.0;
+    while !factor_solve(mu, rhs, out) {
+        mu = if mu == 0.0 { 1e-9 } else { mu * 10.0 };
+        if mu > 1e10 {
+            return Err(mu);
+        }
+    }
+    Ok(mu)
 }
 
 /// Upper-triangular block pattern (with the diagonal) of `H` as CSC.
