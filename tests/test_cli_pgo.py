@@ -49,6 +49,7 @@ class Fake:
             "time": np.array([0.0, 0.01, 0.02]),
             "linearize_time": np.zeros(k),
             "factorize_time": np.zeros(k),
+            "converged": True,
         }
         return np.ascontiguousarray(x), hist
 

@@ -164,8 +164,9 @@ KEYS = ["iteration", "cost", "step_norm", "damping", "time", "linearize_time", "
 def test_noise_free_graph_reaches_truth(gid: int, method: str) -> None:
     g = circle_graph(gid, 24, 0.0, 1)
     x, h = run(g, method)
-    assert sorted(h) == sorted(KEYS)
+    assert sorted(h) == sorted([*KEYS, "converged"])
     assert all(len(h[k]) == len(h["cost"]) for k in KEYS)
+    assert h["converged"] is True  # the noise-free optimum, well within max_iterations
     assert h["cost"][0] == pytest.approx(
         ref_cost(gid, g["x0"], g["edges"], g["z"], g["info"]), rel=1e-12
     )
@@ -322,3 +323,18 @@ def test_so3_and_so2_noise_free(method: str) -> None:
     )  # fmt: skip
     d = np.angle(np.exp(1j * (np.arctan2(x[:, 1], x[:, 0]) - ang)))
     assert np.abs(d).max() < 1e-9
+
+
+@pytest.mark.parametrize("method", ["lm", "gn", "dogleg"])
+def test_converged_is_false_at_the_iteration_limit(method: str) -> None:
+    """One iteration from a noisy start cannot meet a stopping rule at
+    rel_tol 1e-12: the history says so (``converged`` False), and the cost
+    still decreased."""
+    g = circle_graph(SE2_GID, 24, 0.05, 3)
+    _, h = _core.pgo_solve(
+        g["gid"], g["x0"], g["fixed"], g["edges"], g["z"], g["info"],
+        np.zeros(0, np.int64), np.zeros((0, 4)), np.zeros((0, 3, 3)),
+        method, 1, 1e-12, 0.0, "none", 1.0, False,
+    )  # fmt: skip
+    assert h["converged"] is False and len(h["cost"]) == 2
+    assert h["cost"][1] < h["cost"][0]

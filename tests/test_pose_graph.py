@@ -205,6 +205,7 @@ class FakeSolver:
             "time": np.array([0.0, 0.1, 0.2]),
             "linearize_time": np.zeros(3),
             "factorize_time": np.zeros(3),
+            "converged": True,
         }
         return x0.copy(), hist
 

@@ -275,7 +275,8 @@ def parse_table(
 # crates/liekit-solve): between factors e = Log(Z⁻¹ Xi⁻¹ Xj), priors
 # e = Log(Z⁻¹ Xi), cost Σ ρ(eᵀΩe); returns (x (n, P) float64, history) with
 # history keys iteration (int64), cost, step_norm, damping, time,
-# linearize_time, factorize_time (float64), one entry per iteration
+# linearize_time, factorize_time (float64), one entry per iteration, and
+# converged (bool: a stopping rule was met)
 __all__ += ["pgo_solve"]
 
 def pgo_solve(

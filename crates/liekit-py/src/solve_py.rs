@@ -169,6 +169,9 @@ where
     dict.set_item("time", PyArray1::from_vec(py, h.time))?;
     dict.set_item("linearize_time", PyArray1::from_vec(py, h.linearize_time))?;
     dict.set_item("factorize_time", PyArray1::from_vec(py, h.factorize_time))?;
+    // whether a stopping rule was met (not the iteration limit, nor a damping
+    // or trust radius beyond its bound): the solver's own verdict
+    dict.set_item("converged", sol.converged)?;
     PyTuple::new(py, [x.into_any(), dict.into_any()])
 }
 

@@ -40,6 +40,7 @@ _HISTORY_KEYS = (
     "time",
     "linearize_time",
     "factorize_time",
+    "converged",
 )
 #: relative tolerance of the symmetry and positive semi-definiteness checks of Ω
 INFO_RTOL = 1e-9
@@ -96,7 +97,8 @@ class SolveResult:
         The number of iterations run (``len(history["cost"]) - 1``).
     converged : bool
         Whether the solver stopped on a tolerance (rather than on
-        ``max_iterations``).
+        ``max_iterations``, or on a damping or trust radius beyond its
+        bound): the core solver's own verdict.
     method : str
         ``"lm"``, ``"gn"`` or ``"dogleg"``.
     """
@@ -494,12 +496,9 @@ class PoseGraph:
         missing = [k for k in _HISTORY_KEYS if k not in hist]
         if missing:
             raise RuntimeError(f"pgo_solve returned a history without {missing}")
+        converged = bool(hist.pop("converged"))
         costs = hist["cost"]
         iterations = len(costs) - 1
-        if "converged" in hist:
-            converged = bool(np.asarray(hist.pop("converged")).reshape(-1)[-1])
-        else:
-            converged = iterations < max_iterations
         return SolveResult(
             x=self._group.from_params(np.asarray(x, dtype=np.float64)),
             history=hist,
