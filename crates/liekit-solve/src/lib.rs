@@ -144,7 +144,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            method: Method::LevenbergMarquardt,
+            method: Method::Dogleg,
             max_iterations: 100,
             rel_tol: 1e-10,
             abs_tol: 1e-14,
@@ -471,7 +471,10 @@ where
     let mut damping = match opt.method {
         Method::GaussNewton => 0.0,
         Method::LevenbergMarquardt => 1e-5,
-        Method::Dogleg => 1.0,
+        // dogleg: the first trust radius is the first Gauss–Newton step's
+        // norm (set below), so a problem on which Gauss–Newton steps are good
+        // takes them from the start instead of growing Δ from a guess
+        Method::Dogleg => 0.0,
     };
     push(&mut history, 0, f0, 0.0, damping, 0.0, 0.0);
     if opt.verbose {
@@ -778,6 +781,9 @@ where
                     let sd: Vec<f64> = b.iter().map(|v| -alpha * v).collect();
                     let gn_norm = norm(&gn);
                     let sd_norm = alpha * bnorm;
+                    if it == 1 {
+                        damping = gn_norm;
+                    }
                     loop {
                         let radius = damping;
                         if gn_norm <= radius {

@@ -51,8 +51,8 @@ def add_pgo_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     p.add_argument(
         "--solver",
         choices=("lm", "gn", "dogleg"),
-        default="lm",
-        help="Levenberg-Marquardt (default), Gauss-Newton or Powell's dogleg",
+        default="dogleg",
+        help="Levenberg-Marquardt, Gauss-Newton or Powell's dogleg trust region (default)",
     )
     p.add_argument(
         "--max-iterations", type=int, default=100, metavar="N", help="iteration limit (100)"

@@ -420,7 +420,7 @@ class PoseGraph:
 
     def solve(
         self,
-        method: str = "lm",
+        method: str = "dogleg",
         max_iterations: int = 100,
         rel_tol: float = 1e-10,
         abs_tol: float = 1e-12,
