@@ -1,19 +1,27 @@
 //! Sparse nonlinear least squares on Lie groups: pose-graph optimization
 //! (issue 14).
 //!
-//! Variables are group elements `X_k` of one [`LieGroup`] (SO2, SE2, SO3, SE3),
-//! updated on the group by the right plus `X ⊕ δ = X ∘ Exp(δ)` (Solà et al.
-//! 2018, "A micro Lie theory", eq. 25). Factors:
+//! Variables are poses, group elements `X_k` of one [`LieGroup`] (SO2, SE2,
+//! SO3, SE3), updated on the group by the right plus `X ⊕ δ = X ∘ Exp(δ)`
+//! (Solà et al. 2018, "A micro Lie theory", eq. 25), and plain vectors
+//! ([`Vectors`], updated by `x + δ`). Factors (`factor.rs`):
 //!
 //! - between factors `e = Log(Z⁻¹ ∘ Xi⁻¹ ∘ Xj)` with information `Ω`
 //!   (Grisetti et al. 2010, "A tutorial on graph-based SLAM", eq. 30),
-//! - priors `e = Log(Z⁻¹ ∘ Xi)`.
+//! - priors `e = Log(Z⁻¹ ∘ Xi)`,
+//! - custom factor sets ([`CustomFactors`]) over poses and vectors, whose
+//!   residuals and Jacobians the caller computes for the whole set at once.
+//!
+//! Where things are: this file holds the types and the iteration loop of the
+//! three methods ([`solve_with`]); `factor.rs` the residuals, Jacobians and
+//! their normal-equation blocks; `sparse.rs` the block structure of `H`, the
+//! ordering and the Cholesky factorization.
 //!
 //! The cost is `F = Σ ρ(eᵀΩe)` (`ρ` the identity without a robust kernel; not
 //! halved). Each iteration linearizes `e(X ⊕ δ) ≈ e + J δ` with right
 //! Jacobians, assembles the normal equations `H δ = −b` (`H = Σ w JᵀΩJ`,
 //! `b = Σ w JᵀΩe`, IRLS weights `w = ρ'(eᵀΩe)`) directly as a sparse
-//! block matrix (upper triangle, `dof × dof` blocks, fixed variables removed),
+//! block matrix (upper triangle, one block per pair of coupled variables, fixed variables removed),
 //! and solves them with faer's sparse Cholesky `LLᵀ`: the AMD fill-reducing
 //! ordering and the symbolic factorization are computed once per solve, only
 //! the numeric factorization runs per iteration. Methods: Gauss–Newton,
@@ -39,27 +47,21 @@
 //! iterations on parking-garage and sphere2500); a rejected step multiplies
 //! λ by `ν` (doubling) and refactors without relinearizing.
 //!
-//! Jacobians of the between factor (right perturbations `Xi ⊕ δi`, `Xj ⊕ δj`),
-//! with `E = Z⁻¹ Xi⁻¹ Xj`, `e = Log(E)`:
-//!
-//! - `∂e/∂δj = J_r⁻¹(e)` (`E ∘ Exp(δj)`),
-//! - `∂e/∂δi = −J_r⁻¹(e) Ad(Xj⁻¹ Xi)` (`Xi Exp(δi)` moves `E` on the right by
-//!   `Exp(−Ad((Xi⁻¹ Xj)⁻¹) δi)`).
+//! Dogleg's first trust radius is the norm of the first Gauss–Newton step;
+//! then `Δ ← max(Δ, 3‖δ‖)` for a gain ratio above 3/4 and `Δ ← ‖δ‖/4` below 1/4.
+
+mod factor;
+mod sparse;
 
 use std::time::Instant;
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
-};
-use faer::sparse::linalg::{amd, SupernodalThreshold};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
-use liekit::lie::{negated, Array};
+use liekit::lie::Array;
 use liekit::LieGroup;
 use rayon::prelude::*;
+
+pub use factor::{between_residual, prior_residual, CustomFactors, Evaluate};
+use factor::{linearize_edge, mat_mul_g, mat_t_mul, mat_vec, quad, Linearized};
+use sparse::{Factorizer, Structure};
 
 /// The iteration scheme.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -177,8 +179,10 @@ pub struct History {
 /// The result of [`solve`].
 #[derive(Clone, Debug)]
 pub struct Solution<G> {
-    /// The optimized variables.
+    /// The optimized poses.
     pub x: Vec<G>,
+    /// The optimized vector variables, concatenated (empty without them).
+    pub vectors: Vec<f64>,
     /// Per-iteration record.
     pub history: History,
     /// Whether a convergence criterion (not `max_iterations`) stopped it.
@@ -218,58 +222,6 @@ impl std::fmt::Display for SolveError {
 
 impl std::error::Error for SolveError {}
 
-#[inline]
-fn mat_t_mul<G: LieGroup<Scalar = f64>>(a: &G::Jacobian, b: &G::Jacobian) -> G::Jacobian {
-    // aᵀ b
-    let d = G::DOF;
-    let (a, b) = (a.as_ref(), b.as_ref());
-    G::Jacobian::from_fn(|k| {
-        let (r, c) = (k / d, k % d);
-        (0..d).map(|l| a[l * d + r] * b[l * d + c]).sum()
-    })
-}
-
-#[inline]
-fn mat_vec(a: &[f64], v: &[f64], d: usize, out: &mut [f64]) {
-    for r in 0..d {
-        out[r] = (0..d).map(|c| a[r * d + c] * v[c]).sum();
-    }
-}
-
-/// The residual of a between factor and its Jacobians w.r.t. `Xi`, `Xj`.
-pub fn between_residual<G: LieGroup<Scalar = f64>>(
-    xi: &G,
-    xj: &G,
-    z: &G,
-) -> (G::Tangent, G::Jacobian, G::Jacobian) {
-    let rel = xi.between(xj);
-    let e = z.between(&rel).log();
-    let jr_inv = G::right_jacobian_inv(&e);
-    // ∂e/∂δi = −J_r⁻¹(e) Ad(rel⁻¹)
-    let ji = negated(&G::jac_mul(&jr_inv, &rel.adjoint_inv()));
-    (e, ji, jr_inv)
-}
-
-/// The residual of a prior `Log(Z⁻¹ Xi)` and its Jacobian `J_r⁻¹(e)`.
-pub fn prior_residual<G: LieGroup<Scalar = f64>>(xi: &G, z: &G) -> (G::Tangent, G::Jacobian) {
-    let e = z.between(xi).log();
-    (e, G::right_jacobian_inv(&e))
-}
-
-/// `eᵀΩe`.
-#[inline]
-fn quad<G: LieGroup<Scalar = f64>>(e: &G::Tangent, om: &G::Jacobian) -> f64 {
-    let d = G::DOF;
-    let (e, om) = (e.as_ref(), om.as_ref());
-    let mut s = 0.0;
-    for r in 0..d {
-        for c in 0..d {
-            s += e[r] * om[r * d + c] * e[c];
-        }
-    }
-    s
-}
-
 /// The cost `Σ ρ(eᵀΩe)` of `x` (robust kernel on the between factors).
 pub fn cost<G: LieGroup<Scalar = f64> + Send + Sync>(p: &Problem<G>, x: &[G], robust: Robust) -> f64
 where
@@ -293,148 +245,25 @@ where
     eb + ep
 }
 
-/// Sparse block structure of `H` (upper triangle, free variables only).
-struct Structure {
-    n: usize,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    /// per free variable: value index of (row 0, column 0) of its diagonal block
-    diag_pos: Vec<usize>,
-    /// per edge: value index of (row 0, col 0) of its off-diagonal block
-    /// (block row = min, block col = max), or usize::MAX
-    edge_pos: Vec<usize>,
-    /// per scalar column: value index of its first entry
-    d: usize,
+/// Plain vector variables `x ∈ ℝᵐ`, updated by `x + δ`, numbered after the
+/// poses. Empty by default.
+#[derive(Clone, Debug, Default)]
+pub struct Vectors {
+    /// The dimension of each vector (≥ 1).
+    pub dims: Vec<usize>,
+    /// Their initial values, concatenated.
+    pub x0: Vec<f64>,
+    /// `fixed[m]`: vector `m` is held at its initial value.
+    pub fixed: Vec<bool>,
 }
 
-impl Structure {
-    /// Value index of entry (block row `br`, row `a`) in scalar column `col`
-    /// given the block's position `p` (index of the block in the block column).
-    fn build(nfree: usize, d: usize, pairs: &[(usize, usize)]) -> (Structure, Vec<usize>) {
-        // block rows per block column (upper: r < c), plus the diagonal
-        let mut cols: Vec<Vec<usize>> = vec![Vec::new(); nfree];
-        for &(r, c) in pairs {
-            if r != usize::MAX {
-                cols[c].push(r);
-            }
-        }
-        for (c, v) in cols.iter_mut().enumerate() {
-            v.sort_unstable();
-            v.dedup();
-            v.push(c);
-        }
-        let n = nfree * d;
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for (c, v) in cols.iter().enumerate() {
-            for a in 0..d {
-                for &r in &v[..v.len() - 1] {
-                    row_idx.extend((0..d).map(|b| r * d + b));
-                }
-                row_idx.extend((0..=a).map(|b| c * d + b));
-                col_ptr.push(row_idx.len());
-            }
-        }
-        let diag_pos = (0..nfree)
-            .map(|c| col_ptr[c * d] + (cols[c].len() - 1) * d)
-            .collect();
-        let pos = pairs
-            .iter()
-            .map(|&(r, c)| {
-                if r == usize::MAX {
-                    usize::MAX
-                } else {
-                    let p = cols[c].binary_search(&r).unwrap();
-                    col_ptr[c * d] + p * d
-                }
-            })
-            .collect();
-        (
-            Structure {
-                n,
-                col_ptr,
-                row_idx,
-                diag_pos,
-                edge_pos: Vec::new(),
-                d,
-            },
-            pos,
-        )
-    }
+/// A progress callback: called with the history after every iteration
+/// (and once with the initial entry); an error stops the solve and is
+/// returned by it.
+pub type Progress<'a> = dyn FnMut(&History) -> Result<(), SolveError> + 'a;
 
-    /// Value index of `(row a of the block, column b of the block)` for an
-    /// off-diagonal block at `pos` in block column `c`.
-    #[inline]
-    fn off(&self, pos: usize, c: usize, a: usize, b: usize) -> usize {
-        // column c*d + b starts at col_ptr[c*d+b]; the block's rows start at the
-        // same offset within every column of the block column
-        self.col_ptr[c * self.d + b] + (pos - self.col_ptr[c * self.d]) + a
-    }
-
-    #[inline]
-    fn diag(&self, c: usize, a: usize, b: usize) -> usize {
-        // a ≤ b
-        self.col_ptr[c * self.d + b] + (self.diag_pos[c] - self.col_ptr[c * self.d]) + a
-    }
-
-    /// `y = H x` with `H` symmetric stored as its upper triangle.
-    fn sym_mul(&self, vals: &[f64], x: &[f64], y: &mut [f64]) {
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..self.n {
-            let range = self.col_ptr[j]..self.col_ptr[j + 1];
-            for (&i, &v) in self.row_idx[range.clone()].iter().zip(&vals[range]) {
-                y[i] += v * x[j];
-                if i != j {
-                    y[j] += v * x[i];
-                }
-            }
-        }
-    }
-}
-
-struct Linearized<G: LieGroup<Scalar = f64>> {
-    // per edge: weighted blocks Hii, Hij, Hjj and gradients bi, bj
-    hii: G::Jacobian,
-    hij: G::Jacobian,
-    hjj: G::Jacobian,
-    bi: G::Tangent,
-    bj: G::Tangent,
-}
-
-fn linearize_edge<G: LieGroup<Scalar = f64>>(
-    xi: &G,
-    xj: &G,
-    z: &G,
-    om: &G::Jacobian,
-    robust: Robust,
-) -> Linearized<G> {
-    let d = G::DOF;
-    let (e, ji, jj) = between_residual(xi, xj, z);
-    let (_, w) = robust.eval(quad::<G>(&e, om));
-    let omw = G::Jacobian::from_fn(|k| w * om.as_ref()[k]);
-    let a_i = mat_t_mul::<G>(&ji, &omw); // Jiᵀ W Ω
-    let a_j = mat_t_mul::<G>(&jj, &omw);
-    let mut bi = G::Tangent::zeroed();
-    let mut bj = G::Tangent::zeroed();
-    mat_vec(a_i.as_ref(), e.as_ref(), d, bi.as_mut());
-    mat_vec(a_j.as_ref(), e.as_ref(), d, bj.as_mut());
-    Linearized {
-        hii: mat_mul_g::<G>(&a_i, &ji),
-        hij: mat_mul_g::<G>(&a_i, &jj),
-        hjj: mat_mul_g::<G>(&a_j, &jj),
-        bi,
-        bj,
-    }
-}
-
-#[inline]
-fn mat_mul_g<G: LieGroup<Scalar = f64>>(a: &G::Jacobian, b: &G::Jacobian) -> G::Jacobian {
-    liekit::lie::mat_mul::<f64, G::Jacobian>(a, b, G::DOF)
-}
-
-/// Solves the problem. Errors name the bad input (index out of range,
-/// non-finite values, mismatched lengths).
+/// Solves the pose graph `p` (between factors and priors). Errors name the
+/// bad input (index out of range, non-finite values, mismatched lengths).
 pub fn solve<G: LieGroup<Scalar = f64> + Send + Sync>(
     p: &Problem<G>,
     opt: &Options,
@@ -443,26 +272,92 @@ where
     G::Jacobian: Send + Sync,
     G::Tangent: Send + Sync,
 {
-    let t0 = Instant::now();
-    let d = G::DOF;
-    let nv = p.x0.len();
-    validate(p)?;
-    // free-variable numbering
-    let mut free = vec![usize::MAX; nv];
-    let mut nfree = 0;
-    for (fk, &is_fixed) in free.iter_mut().zip(&p.fixed) {
-        if !is_fixed {
-            *fk = nfree;
-            nfree += 1;
+    solve_with(p, &Vectors::default(), &mut [], opt, None)
+}
+
+/// The current state: poses and vectors.
+struct State<G> {
+    x: Vec<G>,
+    v: Vec<f64>,
+}
+
+/// The whole cost `Σ ρ(eᵀΩe)`: between factors (`opt.robust`), priors
+/// (quadratic) and custom factor sets (their own kernels).
+fn total_cost<G: LieGroup<Scalar = f64> + Send + Sync>(
+    p: &Problem<G>,
+    s: &State<G>,
+    custom: &mut [CustomFactors<'_, G>],
+    robust: Robust,
+    res: &mut Vec<f64>,
+) -> Result<f64, SolveError>
+where
+    G::Jacobian: Send + Sync,
+{
+    let mut f = cost(p, &s.x, robust);
+    for set in custom.iter_mut() {
+        let n = set.len();
+        res.clear();
+        res.resize(n * set.dim, 0.0);
+        (set.evaluate)(&s.x, &s.v, res, None)?;
+        for k in 0..n {
+            let e = &res[k * set.dim..(k + 1) * set.dim];
+            f += set.robust.eval(set.quad(k, e)).0;
         }
     }
-    let mut x = p.x0.clone();
+    Ok(f)
+}
+
+/// Solves a problem with pose variables (`p`), plain vector variables
+/// (`vectors`) and custom factor sets (`custom`, over both), reporting every
+/// iteration to `progress`. The solution's `vectors` holds the optimized
+/// vectors, concatenated. Errors name the bad input, or are the error of an
+/// evaluation function or of `progress`.
+pub fn solve_with<G: LieGroup<Scalar = f64> + Send + Sync>(
+    p: &Problem<G>,
+    vectors: &Vectors,
+    custom: &mut [CustomFactors<'_, G>],
+    opt: &Options,
+    mut progress: Option<&mut Progress<'_>>,
+) -> Result<Solution<G>, SolveError>
+where
+    G::Jacobian: Send + Sync,
+    G::Tangent: Send + Sync,
+{
+    let t0 = Instant::now();
+    let d = G::DOF;
+    let np = p.x0.len();
+    validate(p)?;
+    let voff = validate_vectors(vectors)?;
+    let nvar = np + vectors.dims.len();
+    let dof_of = |k: usize| if k < np { d } else { vectors.dims[k - np] };
+    // the Jacobian column offset of each slot of each custom set
+    let slot_cols = validate_custom(custom, nvar, &dof_of)?;
+    // free-variable numbering over poses then vectors
+    let mut free = vec![usize::MAX; nvar];
+    let mut dims = Vec::new();
+    for (k, fk) in free.iter_mut().enumerate() {
+        let fixed = if k < np {
+            p.fixed[k]
+        } else {
+            vectors.fixed[k - np]
+        };
+        if !fixed {
+            *fk = dims.len();
+            dims.push(dof_of(k));
+        }
+    }
+    let nfree = dims.len();
+    let mut s = State {
+        x: p.x0.clone(),
+        v: vectors.x0.clone(),
+    };
+    let mut res_buf = Vec::new();
     let mut history = History::default();
-    let f0 = cost(p, &x, opt.robust);
-    let push = |h: &mut History, it: usize, c: f64, s: f64, dmp: f64, lt: f64, ft: f64| {
+    let f0 = total_cost(p, &s, custom, opt.robust, &mut res_buf)?;
+    let push = |h: &mut History, it: usize, c: f64, sn: f64, dmp: f64, lt: f64, ft: f64| {
         h.iteration.push(it as f64);
         h.cost.push(c);
-        h.step_norm.push(s);
+        h.step_norm.push(sn);
         h.damping.push(dmp);
         h.time.push(t0.elapsed().as_secs_f64());
         h.linearize_time.push(lt);
@@ -491,95 +386,54 @@ where
             t0.elapsed().as_secs_f64()
         );
     }
+    if let Some(cb) = progress.as_mut() {
+        cb(&history)?;
+    }
     if nfree == 0 || f0 <= opt.abs_tol || opt.max_iterations == 0 {
         return Ok(Solution {
-            x,
+            x: s.x,
+            vectors: s.v,
             history,
             converged: nfree == 0 || f0 <= opt.abs_tol,
         });
     }
-    // block pairs (upper: row < col) per edge
-    let pairs: Vec<(usize, usize)> = p
-        .edges
-        .iter()
-        .map(|&(i, j)| {
-            let (fi, fj) = (free[i], free[j]);
-            if fi == usize::MAX || fj == usize::MAX || fi == fj {
-                (usize::MAX, 0)
-            } else {
-                (fi.min(fj), fi.max(fj))
-            }
-        })
-        .collect();
-    let (mut st, pos) = Structure::build(nfree, d, &pairs);
-    st.edge_pos = pos;
-    let n = st.n;
-    let nnz = st.row_idx.len();
-    let sym = SymbolicSparseColMatRef::new_checked(n, n, &st.col_ptr, None, &st.row_idx);
-    // AMD on the block graph (nfree nodes, not nfree·dof), expanded to the
-    // scalar unknowns: cheaper, and every block stays contiguous, so the
-    // supernodes of the factor hold whole variables.
-    let (bcol_ptr, brow_idx) = block_pattern(nfree, &pairs);
-    let mut bfwd = vec![0usize; nfree];
-    let mut binv = vec![0usize; nfree];
-    {
-        let bsym = SymbolicSparseColMatRef::new_checked(nfree, nfree, &bcol_ptr, None, &brow_idx);
-        let mut amd_mem = MemBuffer::new(amd::order_scratch::<usize>(nfree, brow_idx.len()));
-        amd::order(
-            &mut bfwd,
-            &mut binv,
-            bsym,
-            amd::Control::default(),
-            MemStack::new(&mut amd_mem),
-        )
-        .map_err(|e| SolveError(format!("AMD ordering failed: {e:?}")))?;
+    // block pairs (upper: row < col) of every factor coupling two free variables
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    let mut add_pair = |a: usize, b: usize| {
+        let (fa, fb) = (free[a], free[b]);
+        if fa != usize::MAX && fb != usize::MAX && fa != fb {
+            pairs.push((fa.min(fb), fa.max(fb)));
+        }
+    };
+    for &(i, j) in &p.edges {
+        add_pair(i, j);
     }
-    let fwd: Vec<usize> = (0..n).map(|k| bfwd[k / d] * d + k % d).collect();
-    let inv: Vec<usize> = (0..n).map(|k| binv[k / d] * d + k % d).collect();
-    let symbolic: SymbolicCholesky<usize> = factorize_symbolic_cholesky(
-        sym,
-        Side::Upper,
-        SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n)),
-        CholeskySymbolicParams {
-            // SE(3)/SO(3)-sized blocks: supernodal always (measured faster on
-            // parking-garage and sphere2500: 6×6 blocks make wide supernodes);
-            // smaller blocks: faer's flop-ratio heuristic (intel: simplicial)
-            supernodal_flop_ratio_threshold: if d >= 6 {
-                SupernodalThreshold::FORCE_SUPERNODAL
-            } else {
-                SupernodalThreshold::AUTO
-            },
-            ..Default::default()
-        },
-    )
-    .map_err(|e| SolveError(format!("symbolic factorization failed: {e:?}")))?;
-    let mut l_values = vec![0.0f64; symbolic.len_val()];
-    let mut mem = MemBuffer::new(
-        symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
-    );
+    for set in custom.iter() {
+        for f in set.vars.chunks_exact(set.arity) {
+            for a in 0..f.len() {
+                for b in a + 1..f.len() {
+                    add_pair(f[a], f[b]);
+                }
+            }
+        }
+    }
+    let st = Structure::build(&dims, &pairs);
+    drop(pairs);
+    let n = st.n;
+    let mut fac = Factorizer::new(&st, d >= 6 && np > 0)?;
 
+    let nnz = st.row_idx.len();
     let mut h = vec![0.0f64; nnz];
     let mut b = vec![0.0f64; n];
-    let mut hd = vec![0.0f64; nnz];
     let mut delta = vec![0.0f64; n];
     let mut hv = vec![0.0f64; n];
     let mut nu = 2.0f64;
     let mut f = f0;
     let mut converged = false;
-    let diag_idx: Vec<usize> = (0..n).map(|c| st.diag(c / d, c % d, c % d)).collect();
+    let mut jac_buf = Vec::new();
 
     // per-edge blocks, allocated once and overwritten every iteration
-    let mut lin: Vec<Linearized<G>> = (0..p.edges.len())
-        .map(|_| Linearized {
-            hii: G::Jacobian::zeroed(),
-            hij: G::Jacobian::zeroed(),
-            hjj: G::Jacobian::zeroed(),
-            bi: G::Tangent::zeroed(),
-            bj: G::Tangent::zeroed(),
-        })
-        .collect();
+    let mut lin: Vec<Linearized<G>> = (0..p.edges.len()).map(|_| Linearized::zeroed()).collect();
     for it in 1..=opt.max_iterations {
         // ---- linearize and assemble
         let tl = Instant::now();
@@ -588,55 +442,36 @@ where
             .with_min_len(256)
             .for_each(|(k, l)| {
                 let (i, j) = p.edges[k];
-                *l = linearize_edge(&x[i], &x[j], &p.z[k], &p.info[k], opt.robust);
+                *l = linearize_edge(&s.x[i], &s.x[j], &p.z[k], &p.info[k], opt.robust);
             });
         h.iter_mut().for_each(|v| *v = 0.0);
         b.iter_mut().for_each(|v| *v = 0.0);
-        let add_diag = |h: &mut [f64], c: usize, m: &[f64]| {
-            for a in 0..d {
-                for bb in a..d {
-                    h[st.diag(c, a, bb)] += m[a * d + bb];
-                }
+        let add_b = |b: &mut [f64], fk: usize, g: &[f64]| {
+            let o = st.off[fk];
+            for (bv, gv) in b[o..o + g.len()].iter_mut().zip(g) {
+                *bv += gv;
             }
         };
         for (k, l) in lin.iter().enumerate() {
             let (i, j) = p.edges[k];
             let (fi, fj) = (free[i], free[j]);
             if fi != usize::MAX {
-                add_diag(&mut h, fi, l.hii.as_ref());
-                for a in 0..d {
-                    b[fi * d + a] += l.bi.as_ref()[a];
-                }
+                st.add(&mut h, fi, fi, l.hii.as_ref());
+                add_b(&mut b, fi, l.bi.as_ref());
             }
             if fj != usize::MAX {
-                add_diag(&mut h, fj, l.hjj.as_ref());
-                for a in 0..d {
-                    b[fj * d + a] += l.bj.as_ref()[a];
-                }
+                st.add(&mut h, fj, fj, l.hjj.as_ref());
+                add_b(&mut b, fj, l.bj.as_ref());
             }
             if fi != usize::MAX && fj != usize::MAX {
-                let hij = l.hij.as_ref();
                 if fi == fj {
                     // self-loop: H_ii += Hij + Hijᵀ
-                    for a in 0..d {
-                        for bb in a..d {
-                            h[st.diag(fi, a, bb)] += hij[a * d + bb] + hij[bb * d + a];
-                        }
-                    }
+                    let m = G::Jacobian::from_fn(|q| {
+                        l.hij.as_ref()[q] + l.hij.as_ref()[(q % d) * d + q / d]
+                    });
+                    st.add(&mut h, fi, fi, m.as_ref());
                 } else {
-                    let ps = st.edge_pos[k];
-                    let (r, c) = (fi.min(fj), fi.max(fj));
-                    for a in 0..d {
-                        for bb in 0..d {
-                            // block (r, c): H_ij if i is the row, else H_ijᵀ
-                            let v = if fi == r {
-                                hij[a * d + bb]
-                            } else {
-                                hij[bb * d + a]
-                            };
-                            h[st.off(ps, c, a, bb)] += v;
-                        }
-                    }
+                    st.add(&mut h, fi, fj, l.hij.as_ref());
                 }
             }
         }
@@ -645,49 +480,34 @@ where
             if fi == usize::MAX {
                 continue;
             }
-            let (e, j) = prior_residual(&x[vi], &p.prior_z[k]);
+            let (e, j) = prior_residual(&s.x[vi], &p.prior_z[k]);
             let a = mat_t_mul::<G>(&j, &p.prior_info[k]);
             let hm = mat_mul_g::<G>(&a, &j);
-            add_diag(&mut h, fi, hm.as_ref());
+            st.add(&mut h, fi, fi, hm.as_ref());
             let mut g = G::Tangent::zeroed();
             mat_vec(a.as_ref(), e.as_ref(), d, g.as_mut());
-            for r in 0..d {
-                b[fi * d + r] += g.as_ref()[r];
-            }
+            add_b(&mut b, fi, g.as_ref());
+        }
+        for (set, cols) in custom.iter_mut().zip(&slot_cols) {
+            linearize_custom(
+                set,
+                cols,
+                &s,
+                &free,
+                &st,
+                &mut h,
+                &mut b,
+                &mut res_buf,
+                &mut jac_buf,
+            )?;
         }
         let lin_time = tl.elapsed().as_secs_f64();
         let mut fac_time = 0.0;
 
-        // ---- solve with (H + μ diag(H)) for the given μ; returns false when not PD
+        // ---- solve with (H + μ diag(H)) for the given μ; false when not PD
         let mut factor_solve = |mu: f64, rhs: &[f64], out: &mut [f64]| -> bool {
             let tf = Instant::now();
-            hd.copy_from_slice(&h);
-            for &k in &diag_idx {
-                let dv = h[k].max(1e-12);
-                hd[k] += mu * dv;
-            }
-            let a = SparseColMatRef::new(sym, &hd);
-            let res = symbolic.factorize_numeric_llt::<f64>(
-                &mut l_values,
-                a,
-                Side::Upper,
-                LltRegularization {
-                    dynamic_regularization_delta: 0.0,
-                    dynamic_regularization_epsilon: 0.0,
-                },
-                Par::Seq,
-                MemStack::new(&mut mem),
-                Default::default(),
-            );
-            let ok = match res {
-                Ok(llt) => {
-                    out.copy_from_slice(rhs);
-                    let m = MatMut::from_column_major_slice_mut(out, n, 1);
-                    llt.solve_in_place_with_conj(Conj::No, m, Par::Seq, MemStack::new(&mut mem));
-                    out.iter().all(|v| v.is_finite())
-                }
-                Err(_) => false,
-            };
+            let ok = fac.solve(&st, &h, mu, rhs, out);
             fac_time += tf.elapsed().as_secs_f64();
             ok
         };
@@ -696,6 +516,9 @@ where
         if bnorm == 0.0 {
             converged = true;
             push(&mut history, it, f, 0.0, damping, lin_time, fac_time);
+            if let Some(cb) = progress.as_mut() {
+                cb(&history)?;
+            }
             break;
         }
 
@@ -706,17 +529,23 @@ where
         let small_change = |df: f64, fold: f64, f: f64, sn: f64| {
             df < opt.rel_tol * fold || f <= opt.abs_tol || sn < opt.step_tol
         };
+        // the state moved by δ, and its cost
+        let mut trial =
+            |delta: &[f64], res: &mut Vec<f64>| -> Result<(State<G>, f64), SolveError> {
+                let xn = retract(&s, delta, &free, &st, np, &voff);
+                let fnew = total_cost(p, &xn, custom, opt.robust, res)?;
+                Ok((xn, fnew))
+            };
         match opt.method {
             Method::GaussNewton => {
                 let mu = least_damped(&mut factor_solve, &neg_b, &mut delta);
                 stop = mu.is_err();
                 damping = mu.unwrap_or_else(|m| m);
                 if !stop {
-                    let xn = retract(&x, &delta, &free, d);
-                    let fnew = cost(p, &xn, opt.robust);
+                    let (xn, fnew) = trial(&delta, &mut res_buf)?;
                     step_norm = norm(&delta);
                     let df = f - fnew;
-                    x = xn;
+                    s = xn;
                     let fold = f;
                     f = fnew;
                     if small_change(df.abs(), fold, f, step_norm) {
@@ -736,13 +565,12 @@ where
                 }
                 let sn = norm(&delta);
                 let pred = predicted(&st, &h, &b, &delta, &mut hv);
-                let xn = retract(&x, &delta, &free, d);
-                let fnew = cost(p, &xn, opt.robust);
+                let (xn, fnew) = trial(&delta, &mut res_buf)?;
                 let rho = (f - fnew) / pred;
                 if pred > 0.0 && rho > 0.0 && fnew.is_finite() {
                     let df = f - fnew;
                     let fold = f;
-                    x = xn;
+                    s = xn;
                     f = fnew;
                     step_norm = sn;
                     damping *= if rho > 0.25 {
@@ -789,16 +617,16 @@ where
                         if gn_norm <= radius {
                             delta.copy_from_slice(&gn);
                         } else if sd_norm >= radius {
-                            let s = radius / sd_norm;
+                            let sc = radius / sd_norm;
                             for (o, v) in delta.iter_mut().zip(&sd) {
-                                *o = s * v;
+                                *o = sc * v;
                             }
                         } else {
                             // sd + β (gn − sd) with ‖·‖ = radius
-                            let dvec: Vec<f64> = gn.iter().zip(&sd).map(|(g, s)| g - s).collect();
+                            let dvec: Vec<f64> = gn.iter().zip(&sd).map(|(g, q)| g - q).collect();
                             let aa: f64 = dvec.iter().map(|v| v * v).sum();
                             let bb: f64 =
-                                2.0 * sd.iter().zip(&dvec).map(|(s, v)| s * v).sum::<f64>();
+                                2.0 * sd.iter().zip(&dvec).map(|(q, v)| q * v).sum::<f64>();
                             let cc = sd_norm * sd_norm - radius * radius;
                             let beta =
                                 (-bb + (bb * bb - 4.0 * aa * cc).max(0.0).sqrt()) / (2.0 * aa);
@@ -808,8 +636,7 @@ where
                         }
                         let sn = norm(&delta);
                         let pred = predicted(&st, &h, &b, &delta, &mut hv);
-                        let xn = retract(&x, &delta, &free, d);
-                        let fnew = cost(p, &xn, opt.robust);
+                        let (xn, fnew) = trial(&delta, &mut res_buf)?;
                         let rho = (f - fnew) / pred;
                         if rho > 0.75 {
                             damping = damping.max(3.0 * sn);
@@ -819,7 +646,7 @@ where
                         if pred > 0.0 && rho > 0.0 && fnew.is_finite() {
                             let df = f - fnew;
                             let fold = f;
-                            x = xn;
+                            s = xn;
                             f = fnew;
                             step_norm = sn;
                             if small_change(df, fold, f, sn) {
@@ -846,15 +673,120 @@ where
                 t0.elapsed().as_secs_f64()
             );
         }
+        if let Some(cb) = progress.as_mut() {
+            cb(&history)?;
+        }
         if converged || stop {
             break;
         }
     }
     Ok(Solution {
-        x,
+        x: s.x,
+        vectors: s.v,
         history,
         converged,
     })
+}
+
+/// Adds one custom factor set's weighted blocks `w JᵀΩJ` and `w JᵀΩe` to `H`
+/// and `b`.
+#[allow(clippy::too_many_arguments)]
+fn linearize_custom<G: LieGroup<Scalar = f64>>(
+    set: &mut CustomFactors<'_, G>,
+    cols: &[usize],
+    s: &State<G>,
+    free: &[usize],
+    st: &Structure,
+    h: &mut [f64],
+    b: &mut [f64],
+    res: &mut Vec<f64>,
+    jac: &mut Vec<f64>,
+) -> Result<(), SolveError> {
+    let (n, r, a) = (set.len(), set.dim, set.arity);
+    let tot = cols[a];
+    res.clear();
+    res.resize(n * r, 0.0);
+    jac.clear();
+    jac.resize(n * r * tot, 0.0);
+    (set.evaluate)(&s.x, &s.v, res, Some(jac))?;
+    let mut oj = vec![0.0; r * tot]; // Ω J
+    let mut blk = Vec::new();
+    let mut g = Vec::new();
+    for k in 0..n {
+        let e = &res[k * r..(k + 1) * r];
+        let j = &jac[k * r * tot..(k + 1) * r * tot];
+        if let Some(q) = j.iter().position(|v| !v.is_finite()) {
+            return Err(SolveError(format!(
+                "custom factor {k}: its Jacobian entry ({}, {}) is not finite",
+                q / tot,
+                q % tot
+            )));
+        }
+        if !e.iter().all(|v| v.is_finite()) {
+            return Err(SolveError(format!(
+                "custom factor {k}: its residual is not finite"
+            )));
+        }
+        let w = set.robust.eval(set.quad(k, e)).1;
+        match set.info_of(k) {
+            Some(om) => {
+                for i in 0..r {
+                    for c in 0..tot {
+                        oj[i * tot + c] =
+                            w * (0..r).map(|l| om[i * r + l] * j[l * tot + c]).sum::<f64>();
+                    }
+                }
+            }
+            None => {
+                for (o, v) in oj.iter_mut().zip(j) {
+                    *o = w * v;
+                }
+            }
+        }
+        let vars = &set.vars[k * a..(k + 1) * a];
+        for sa in 0..a {
+            let fa = free[vars[sa]];
+            if fa == usize::MAX {
+                continue;
+            }
+            let (ca, da) = (cols[sa], cols[sa + 1] - cols[sa]);
+            // b_a += J_aᵀ (w Ω e)
+            g.clear();
+            g.extend((0..da).map(|c| (0..r).map(|l| oj[l * tot + ca + c] * e[l]).sum::<f64>()));
+            let o = st.off[fa];
+            for (bv, gv) in b[o..o + da].iter_mut().zip(&g) {
+                *bv += gv;
+            }
+            for sb in sa..a {
+                let fb = free[vars[sb]];
+                if fb == usize::MAX {
+                    continue;
+                }
+                let (cb, db) = (cols[sb], cols[sb + 1] - cols[sb]);
+                // H_ab = J_aᵀ (w Ω J_b)
+                blk.clear();
+                for p in 0..da {
+                    for q in 0..db {
+                        blk.push(
+                            (0..r)
+                                .map(|l| j[l * tot + ca + p] * oj[l * tot + cb + q])
+                                .sum::<f64>(),
+                        );
+                    }
+                }
+                if sa != sb && fa == fb {
+                    // one variable in two slots: the diagonal block gets H_ab + H_abᵀ
+                    let sym: Vec<f64> = (0..da * da)
+                        .map(|q| blk[q] + blk[(q % da) * da + q / da])
+                        .collect();
+                    st.add(h, fa, fa, &sym);
+                } else {
+                    st.add(h, fa, fb, &blk);
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `factor_solve(μ, rhs, out)` with the least damping μ ∈ {0, 1e-9, 1e-8, …,
@@ -876,26 +808,6 @@ fn least_damped(
     Ok(mu)
 }
 
-/// Upper-triangular block pattern (with the diagonal) of `H` as CSC.
-fn block_pattern(nfree: usize, pairs: &[(usize, usize)]) -> (Vec<usize>, Vec<usize>) {
-    let mut cols: Vec<Vec<usize>> = vec![Vec::new(); nfree];
-    for &(r, c) in pairs {
-        if r != usize::MAX {
-            cols[c].push(r);
-        }
-    }
-    let mut col_ptr = vec![0usize];
-    let mut row_idx = Vec::new();
-    for (c, v) in cols.iter_mut().enumerate() {
-        v.sort_unstable();
-        v.dedup();
-        row_idx.extend_from_slice(v);
-        row_idx.push(c);
-        col_ptr.push(row_idx.len());
-    }
-    (col_ptr, row_idx)
-}
-
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
 }
@@ -908,23 +820,132 @@ fn predicted(st: &Structure, h: &[f64], b: &[f64], delta: &[f64], hv: &mut [f64]
     -(2.0 * bd + dhd)
 }
 
+/// `X ⊕ δ` for the free poses, `x + δ` for the free vectors.
 fn retract<G: LieGroup<Scalar = f64> + Send + Sync>(
-    x: &[G],
+    s: &State<G>,
     delta: &[f64],
     free: &[usize],
-    d: usize,
-) -> Vec<G> {
-    x.par_iter()
-        .with_min_len(512)
-        .zip(free.par_iter())
-        .map(|(xk, &fk)| {
-            if fk == usize::MAX {
-                *xk
-            } else {
-                xk.plus_right(G::Tangent::from_slice(&delta[fk * d..fk * d + d]))
+    st: &Structure,
+    np: usize,
+    voff: &[usize],
+) -> State<G> {
+    let d = G::DOF;
+    let x =
+        s.x.par_iter()
+            .with_min_len(512)
+            .zip(free[..np].par_iter())
+            .map(|(xk, &fk)| {
+                if fk == usize::MAX {
+                    *xk
+                } else {
+                    let o = st.off[fk];
+                    xk.plus_right(G::Tangent::from_slice(&delta[o..o + d]))
+                }
+            })
+            .collect();
+    let mut v = s.v.clone();
+    for (m, &fk) in free[np..].iter().enumerate() {
+        if fk != usize::MAX {
+            let o = st.off[fk];
+            let len = voff[m + 1] - voff[m];
+            for (x, dv) in v[voff[m]..voff[m + 1]].iter_mut().zip(&delta[o..o + len]) {
+                *x += dv;
             }
-        })
-        .collect()
+        }
+    }
+    State { x, v }
+}
+
+/// Checks the vector variables; returns each vector's offset in the
+/// concatenated values (and the total at the end).
+fn validate_vectors(v: &Vectors) -> Result<Vec<usize>, SolveError> {
+    if v.fixed.len() != v.dims.len() {
+        return Err(SolveError(format!(
+            "vectors: fixed has {} entries for {} vectors",
+            v.fixed.len(),
+            v.dims.len()
+        )));
+    }
+    let mut off = vec![0usize];
+    for (m, &dm) in v.dims.iter().enumerate() {
+        if dm == 0 {
+            return Err(SolveError(format!("vector {m} has dimension 0")));
+        }
+        off.push(off[m] + dm);
+    }
+    if off[v.dims.len()] != v.x0.len() {
+        return Err(SolveError(format!(
+            "vectors: {} values for dimensions summing to {}",
+            v.x0.len(),
+            off[v.dims.len()]
+        )));
+    }
+    if let Some(k) = v.x0.iter().position(|x| !x.is_finite()) {
+        let m = off.partition_point(|&o| o <= k) - 1;
+        return Err(SolveError(format!("vector {m} is not finite")));
+    }
+    Ok(off)
+}
+
+/// Checks the custom factor sets; returns, per set, the Jacobian column
+/// offset of each slot (and the total width at the end). Every factor of a
+/// set must have variables of the same dimension in the same slot.
+fn validate_custom<G>(
+    custom: &[CustomFactors<'_, G>],
+    nvar: usize,
+    dof_of: &dyn Fn(usize) -> usize,
+) -> Result<Vec<Vec<usize>>, SolveError> {
+    let mut out = Vec::with_capacity(custom.len());
+    for (si, set) in custom.iter().enumerate() {
+        if set.arity == 0 || set.dim == 0 {
+            return Err(SolveError(format!(
+                "custom factor set {si}: arity and residual dimension must be >= 1"
+            )));
+        }
+        if set.vars.len() % set.arity != 0 {
+            return Err(SolveError(format!(
+                "custom factor set {si}: {} variable indices for arity {}",
+                set.vars.len(),
+                set.arity
+            )));
+        }
+        let n = set.len();
+        if let Some(q) = set.vars.iter().position(|&k| k >= nvar) {
+            return Err(SolveError(format!(
+                "custom factor set {si}, factor {}: variable {} is out of range for {nvar} variables",
+                q / set.arity,
+                set.vars[q]
+            )));
+        }
+        if !set.info.is_empty() && set.info.len() != n * set.dim * set.dim {
+            return Err(SolveError(format!(
+                "custom factor set {si}: information has {} entries for {n} factors of dimension {}",
+                set.info.len(),
+                set.dim
+            )));
+        }
+        if let Some(q) = set.info.iter().position(|v| !v.is_finite()) {
+            return Err(SolveError(format!(
+                "custom factor set {si}, factor {}: information is not finite",
+                q / (set.dim * set.dim)
+            )));
+        }
+        let mut cols = vec![0usize];
+        for sl in 0..set.arity {
+            let dm = if n > 0 { dof_of(set.vars[sl]) } else { 0 };
+            for f in 1..n {
+                if dof_of(set.vars[f * set.arity + sl]) != dm {
+                    return Err(SolveError(format!(
+                        "custom factor set {si}, factor {f}: slot {sl} holds a variable of dimension {} where factor 0 has {dm}",
+                        dof_of(set.vars[f * set.arity + sl])
+                    )));
+                }
+            }
+            cols.push(cols[sl] + dm);
+        }
+        out.push(cols);
+    }
+    Ok(out)
 }
 
 fn validate<G: LieGroup<Scalar = f64>>(p: &Problem<G>) -> Result<(), SolveError> {

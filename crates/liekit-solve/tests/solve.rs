@@ -2,7 +2,10 @@
 
 use liekit::lie::Array;
 use liekit::{LieGroup, Se2, Se3};
-use liekit_solve::{between_residual, cost, solve, Method, Options, Problem, Robust};
+use liekit_solve::{
+    between_residual, cost, solve, solve_with, CustomFactors, Method, Options, Problem, Robust,
+    Vectors,
+};
 
 /// A deterministic pseudo-random number in [-1, 1).
 fn rnd(state: &mut u64) -> f64 {
@@ -309,4 +312,243 @@ fn bad_indices_are_errors() {
         "{}",
         e.0
     );
+}
+
+/// The between factors written as a custom factor set (residuals and
+/// Jacobians from `between_residual`, evaluated all at once) give the same
+/// optimum as the built-in ones, for every method.
+fn check_custom_between<G: LieGroup<Scalar = f64> + Send + Sync>()
+where
+    G::Jacobian: Send + Sync,
+    G::Tangent: Send + Sync,
+{
+    let (p, _) = consistent_graph::<G>(30, 0.2, 0.02, 9);
+    let d = G::DOF;
+    for method in [
+        Method::LevenbergMarquardt,
+        Method::GaussNewton,
+        Method::Dogleg,
+    ] {
+        let opt = Options {
+            method,
+            ..Default::default()
+        };
+        let want = solve(&p, &opt).unwrap();
+        let q = Problem {
+            edges: vec![],
+            z: vec![],
+            info: vec![],
+            ..p.clone()
+        };
+        let edges = p.edges.clone();
+        let zs = p.z.clone();
+        let calls = std::cell::Cell::new(0usize);
+        let set = CustomFactors {
+            vars: edges.iter().flat_map(|&(i, j)| [i, j]).collect(),
+            arity: 2,
+            dim: d,
+            info: p.info.iter().flat_map(|m| m.as_ref().to_vec()).collect(),
+            robust: Robust::None,
+            evaluate: Box::new(
+                |x: &[G], v: &[f64], res: &mut [f64], jac: Option<&mut [f64]>| {
+                    assert!(v.is_empty());
+                    calls.set(calls.get() + 1);
+                    let mut jac = jac;
+                    for (k, &(i, j)) in edges.iter().enumerate() {
+                        let (e, ji, jj) = between_residual(&x[i], &x[j], &zs[k]);
+                        res[k * d..(k + 1) * d].copy_from_slice(e.as_ref());
+                        if let Some(jm) = jac.as_deref_mut() {
+                            for r in 0..d {
+                                for c in 0..d {
+                                    jm[k * d * 2 * d + r * 2 * d + c] = ji.as_ref()[r * d + c];
+                                    jm[k * d * 2 * d + r * 2 * d + d + c] = jj.as_ref()[r * d + c];
+                                }
+                            }
+                        }
+                    }
+                    Ok(())
+                },
+            ),
+        };
+        let mut sets = [set];
+        let got = solve_with(&q, &Vectors::default(), &mut sets, &opt, None).unwrap();
+        drop(sets);
+        assert_eq!(
+            got.history.cost.len(),
+            want.history.cost.len(),
+            "{method:?}"
+        );
+        for (a, b) in got.history.cost.iter().zip(&want.history.cost) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.max(1e-12),
+                "{method:?}: {a} vs {b}"
+            );
+        }
+        assert!(max_dist(&got.x, &want.x) < 1e-9);
+        assert!(calls.get() >= got.history.cost.len());
+    }
+}
+
+#[test]
+fn custom_between_matches_builtin_se2() {
+    check_custom_between::<Se2<f64>>();
+}
+
+#[test]
+fn custom_between_matches_builtin_se3() {
+    check_custom_between::<Se3<f64>>();
+}
+
+/// Vector variables: 2-D landmarks seen from fixed SE2 poses, `e = R_iᵀ(l − t_i) − z`
+/// with information `w I`. The optimum of each landmark is the weighted mean of
+/// `t_i + R_i z` over its observations (the residual is a rotation of
+/// `l − (t_i + R_i z)`, so its norm does not depend on `R_i`).
+#[test]
+fn vector_landmarks_weighted_mean() {
+    type G = Se2<f64>;
+    let mut s = 21u64;
+    let poses: Vec<G> = (0..5)
+        .map(|_| G::exp(&rand_tangent::<G>(&mut s, 2.0)))
+        .collect();
+    // (pose, landmark, z, weight)
+    let obs: Vec<(usize, usize, [f64; 2], f64)> = (0..12)
+        .map(|k| {
+            (
+                k % 5,
+                k % 3,
+                [rnd(&mut s) * 3.0, rnd(&mut s) * 3.0],
+                1.0 + (k % 4) as f64,
+            )
+        })
+        .collect();
+    let p = Problem::<G> {
+        x0: poses.clone(),
+        fixed: vec![true; 5],
+        edges: vec![],
+        z: vec![],
+        info: vec![],
+        prior_index: vec![],
+        prior_z: vec![],
+        prior_info: vec![],
+    };
+    let vectors = Vectors {
+        dims: vec![2; 3],
+        x0: vec![0.0; 6],
+        fixed: vec![false; 3],
+    };
+    let o = obs.clone();
+    let set = CustomFactors {
+        vars: obs.iter().flat_map(|&(i, l, _, _)| [i, 5 + l]).collect(),
+        arity: 2,
+        dim: 2,
+        info: obs.iter().flat_map(|&(.., w)| [w, 0.0, 0.0, w]).collect(),
+        robust: Robust::None,
+        evaluate: Box::new(
+            move |x: &[G], v: &[f64], res: &mut [f64], jac: Option<&mut [f64]>| {
+                let mut jac = jac;
+                for (k, &(i, l, z, _)) in o.iter().enumerate() {
+                    let pr = x[i].params();
+                    let (c, sn, tx, ty) = (
+                        pr.as_ref()[0],
+                        pr.as_ref()[1],
+                        pr.as_ref()[2],
+                        pr.as_ref()[3],
+                    );
+                    let (dx, dy) = (v[2 * l] - tx, v[2 * l + 1] - ty);
+                    res[2 * k] = c * dx + sn * dy - z[0];
+                    res[2 * k + 1] = -sn * dx + c * dy - z[1];
+                    if let Some(j) = jac.as_deref_mut() {
+                        // only the landmark's columns matter (the poses are fixed);
+                        // the pose's 3 columns are left 0. Row-major 2 × (3 + 2).
+                        let row = &mut j[k * 10..k * 10 + 10];
+                        row.iter_mut().for_each(|q| *q = 0.0);
+                        row[3] = c;
+                        row[4] = sn;
+                        row[8] = -sn;
+                        row[9] = c;
+                    }
+                }
+                Ok(())
+            },
+        ),
+    };
+    let sol = solve_with(&p, &vectors, &mut [set], &Options::default(), None).unwrap();
+    assert!(sol.converged);
+    for l in 0..3 {
+        let (mut sw, mut sx, mut sy) = (0.0, 0.0, 0.0);
+        for &(i, ll, z, w) in &obs {
+            if ll != l {
+                continue;
+            }
+            let pr = poses[i].params();
+            let (c, sn, tx, ty) = (
+                pr.as_ref()[0],
+                pr.as_ref()[1],
+                pr.as_ref()[2],
+                pr.as_ref()[3],
+            );
+            sw += w;
+            sx += w * (tx + c * z[0] - sn * z[1]);
+            sy += w * (ty + sn * z[0] + c * z[1]);
+        }
+        let (ex, ey) = (sx / sw, sy / sw);
+        assert!(
+            (sol.vectors[2 * l] - ex).abs() < 1e-12,
+            "{} vs {ex}",
+            sol.vectors[2 * l]
+        );
+        assert!((sol.vectors[2 * l + 1] - ey).abs() < 1e-12);
+    }
+}
+
+/// Bad custom sets and vectors are errors naming what is wrong; an error of
+/// the evaluation function or of the progress callback stops the solve and is
+/// returned.
+#[test]
+fn custom_and_vector_errors() {
+    type G = Se2<f64>;
+    let (p, _) = consistent_graph::<G>(10, 0.1, 0.0, 1);
+    let mk = |vars: Vec<usize>, arity: usize| CustomFactors::<G> {
+        vars,
+        arity,
+        dim: 1,
+        info: vec![],
+        robust: Robust::None,
+        evaluate: Box::new(|_, _, _, _| Err(liekit_solve::SolveError("boom".into()))),
+    };
+    let run = |v: &Vectors, sets: &mut [CustomFactors<'_, G>]| {
+        solve_with(&p, v, sets, &Options::default(), None)
+            .unwrap_err()
+            .0
+    };
+    let none = Vectors::default();
+    assert!(run(&none, &mut [mk(vec![0, 99], 2)]).contains("variable 99 is out of range"));
+    assert!(run(&none, &mut [mk(vec![0, 1, 2], 2)]).contains("3 variable indices for arity 2"));
+    assert_eq!(run(&none, &mut [mk(vec![0, 1], 2)]), "boom");
+    let v = Vectors {
+        dims: vec![2],
+        x0: vec![0.0, f64::NAN],
+        fixed: vec![false],
+    };
+    assert!(run(&v, &mut []).contains("vector 0 is not finite"));
+    let v = Vectors {
+        dims: vec![2, 3],
+        x0: vec![0.0; 5],
+        fixed: vec![false, false],
+    };
+    // slot 1 holds a 2-vector in factor 0 and a 3-vector in factor 1
+    assert!(run(&v, &mut [mk(vec![0, 10, 0, 11], 2)])
+        .contains("slot 1 holds a variable of dimension 3"));
+    let mut seen = 0;
+    let mut cb = |h: &liekit_solve::History| {
+        seen = h.cost.len();
+        if seen == 2 {
+            Err(liekit_solve::SolveError("stop".into()))
+        } else {
+            Ok(())
+        }
+    };
+    let e = solve_with(&p, &none, &mut [], &Options::default(), Some(&mut cb)).unwrap_err();
+    assert_eq!(e.0, "stop");
+    assert_eq!(seen, 2);
 }
