@@ -36,8 +36,9 @@ class Fake:
     def __init__(self):
         self.calls = []
 
-    def __call__(self, gid, x0, fixed, *rest):
+    def __call__(self, gid, x0, fixed, *rest, progress=None, **kw):
         self.calls.append((gid, x0, fixed, *rest))
+        self.kwargs = kw
         step = np.where(fixed[:, None], 0.0, np.full((len(x0), 3), 0.01))
         x = SE2.from_params(x0).plus(step).params
         k = 3
@@ -51,7 +52,10 @@ class Fake:
             "factorize_time": np.zeros(k),
             "converged": True,
         }
-        return np.ascontiguousarray(x), hist
+        if progress is not None:  # as the core does, after every iteration
+            for i in range(k):
+                progress(i, *(float(hist[c][i]) for c in ("cost", "step_norm", "damping", "time")))
+        return np.ascontiguousarray(x), hist, np.zeros(0)
 
 
 @pytest.fixture

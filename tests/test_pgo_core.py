@@ -146,7 +146,7 @@ def run(
         g["gid"], g["x0"], g["fixed"], g["edges"], g["z"], g["info"],
         args["prior_index"], args["prior_z"], args["prior_info"],
         method, 100, 1e-12, 0.0, robust, delta, False,
-    )  # fmt: skip
+    )[:2]  # fmt: skip
 
 
 def same_pose(gid: int, a: Any, b: Any) -> float:
@@ -304,7 +304,7 @@ def test_so3_and_so2_noise_free(method: str) -> None:
     fixed[0] = True
     info = np.broadcast_to(np.eye(3), (len(edges), 3, 3)).copy()
     args = (np.zeros(0, np.int64), np.zeros((0, 4)), np.zeros((0, 3, 3)))
-    x, h = _core.pgo_solve(
+    x, h, _ = _core.pgo_solve(
         2, x0, fixed, edges, z, info, *args, method, 50, 1e-12, 0.0, "none", 1.0, False
     )
     err = (Rotation.from_quat(x).inv() * truth).magnitude()
@@ -316,7 +316,7 @@ def test_so3_and_so2_noise_free(method: str) -> None:
     a0 = ang + rng.normal(scale=0.2, size=n)
     a0[0] = ang[0]
     p = lambda a: np.stack([np.cos(a), np.sin(a)], 1)  # noqa: E731
-    x, h = _core.pgo_solve(
+    x, h, _ = _core.pgo_solve(
         0, p(a0), fixed, edges, p(zz), np.ones((len(edges), 1, 1)),
         np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 1, 1)),
         method, 50, 1e-12, 0.0, "none", 1.0, False,
@@ -331,7 +331,7 @@ def test_converged_is_false_at_the_iteration_limit(method: str) -> None:
     rel_tol 1e-12: the history says so (``converged`` False), and the cost
     still decreased."""
     g = circle_graph(SE2_GID, 24, 0.05, 3)
-    _, h = _core.pgo_solve(
+    _, h, _ = _core.pgo_solve(
         g["gid"], g["x0"], g["fixed"], g["edges"], g["z"], g["info"],
         np.zeros(0, np.int64), np.zeros((0, 4)), np.zeros((0, 3, 3)),
         method, 1, 1e-12, 0.0, "none", 1.0, False,

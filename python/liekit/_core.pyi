@@ -8,6 +8,7 @@ dtype; parameter arrays are returned read-only. ``tests/test_package.py``
 checks the table section below against ``OPERATIONS``.
 """
 
+from collections.abc import Callable
 from typing import Any, Literal, TypeVar, overload
 
 import numpy as np
@@ -296,4 +297,10 @@ def pgo_solve(
     robust: str,
     robust_delta: float,
     verbose: bool,
-) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]]]: ...
+    *,
+    vector_dims: NDArray[np.int64] | None = None,
+    vector_x0: NDArray[np.float64] | None = None,
+    vector_fixed: NDArray[np.bool_] | None = None,
+    custom: list[tuple[Any, ...]] | None = None,
+    progress: Callable[[int, float, float, float, float], Any] | None = None,
+) -> tuple[NDArray[np.float64], dict[str, NDArray[Any]], NDArray[np.float64]]: ...

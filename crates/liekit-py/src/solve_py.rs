@@ -1,16 +1,27 @@
 //! Binding of the sparse pose-graph solver (`liekit-solve`): `_core.pgo_solve`.
 //!
 //! Thin: validates shapes and values, converts the NumPy arrays into the
-//! solver's [`Problem`], runs [`liekit_solve::solve`] with the GIL released
-//! and returns the optimized parameters and the per-iteration history.
+//! solver's [`Problem`], runs [`liekit_solve::solve_with`] with the GIL
+//! released and returns the optimized parameters and the per-iteration
+//! history. Custom factor sets and the progress callback are Python callables:
+//! the solver calls them from its thread, each call taking the GIL back
+//! (`Python::attach`); a Python exception raised in one stops the solve and is
+//! re-raised as it was.
 
 use liekit::lie::Array;
 use liekit::{LieGroup, Se2, Se3, So2, So3};
-use liekit_solve::{solve, Method, Options, Problem, Robust};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
+use std::sync::Mutex;
+
+use liekit_solve::{
+    solve_with, CustomFactors, History, Method, Options, Problem, Robust, SolveError, Vectors,
+};
+use numpy::{
+    PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
+    PyReadonlyArrayDyn,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyList, PyTuple};
 
 fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
@@ -88,6 +99,198 @@ fn indices(a: &PyReadonlyArray1<'_, i64>, name: &str, n: usize) -> PyResult<Vec<
         .collect()
 }
 
+/// Stores the first Python exception of a callback; the solver gets a
+/// placeholder error that stops it.
+fn keep(failure: &Mutex<Option<PyErr>>, e: PyErr) -> SolveError {
+    let mut f = failure.lock().unwrap();
+    if f.is_none() {
+        *f = Some(e);
+    }
+    SolveError("a Python callback raised".into())
+}
+
+fn parse_robust(robust: &str, delta: f64, what: &str) -> PyResult<Robust> {
+    match robust {
+        "none" => Ok(Robust::None),
+        "huber" | "cauchy" if !(delta > 0.0 && delta.is_finite()) => Err(err(format!(
+            "{what}robust_delta must be positive and finite, got {delta}"
+        ))),
+        "huber" => Ok(Robust::Huber(delta)),
+        "cauchy" => Ok(Robust::Cauchy(delta)),
+        other => Err(err(format!(
+            "{what}robust must be 'none', 'huber' or 'cauchy', got {other:?}"
+        ))),
+    }
+}
+
+/// One custom factor set as given by Python:
+/// `(vars int64 (n, arity), dim, info float64 (n, dim, dim) | None, robust, robust_delta, fn)`,
+/// `fn(poses float64 (np, P), vectors float64 (Σ,), jacobians: bool) ->
+/// (residuals float64 (n·dim) , jacobians float64 (n·dim·Σdof) | None)`, both
+/// C-contiguous (any shape of that size).
+struct CustomSpec {
+    vars: Vec<usize>,
+    arity: usize,
+    dim: usize,
+    info: Vec<f64>,
+    robust: Robust,
+    func: Py<PyAny>,
+}
+
+impl CustomSpec {
+    fn parse(si: usize, t: &Bound<'_, PyAny>) -> PyResult<CustomSpec> {
+        let what = format!("custom factor set {si}: ");
+        let t = t
+            .cast::<PyTuple>()
+            .map_err(|_| err(format!("{what}expected a tuple")))?;
+        if t.len() != 6 {
+            return Err(err(format!("{what}expected 6 fields, got {}", t.len())));
+        }
+        let vars: PyReadonlyArray2<'_, i64> = t.get_item(0)?.extract()?;
+        let va = vars.as_array();
+        let (n, arity) = (va.shape()[0], va.shape()[1]);
+        let mut vv = Vec::with_capacity(n * arity);
+        for &k in va.iter() {
+            if k < 0 {
+                return Err(err(format!("{what}negative variable index {k}")));
+            }
+            vv.push(k as usize);
+        }
+        let dim: usize = t.get_item(1)?.extract()?;
+        let info_obj = t.get_item(2)?;
+        let info = if info_obj.is_none() {
+            Vec::new()
+        } else {
+            let a: PyReadonlyArray3<'_, f64> = info_obj.extract()?;
+            mats3(&a, &format!("{what}info"), n, dim)?
+        };
+        let robust_s: String = t.get_item(3)?.extract()?;
+        let delta: f64 = t.get_item(4)?.extract()?;
+        let robust = parse_robust(&robust_s, delta, &what)?;
+        let func = t.get_item(5)?.unbind();
+        Ok(CustomSpec {
+            vars: vv,
+            arity,
+            dim,
+            info,
+            robust,
+            func,
+        })
+    }
+
+    fn to_set<'a, G: LieGroup<Scalar = f64>>(
+        &self,
+        si: usize,
+        nvar: usize,
+        dof_of: &dyn Fn(usize) -> usize,
+        failure: &'a Mutex<Option<PyErr>>,
+    ) -> PyResult<CustomFactors<'a, G>> {
+        let n = self.vars.len() / self.arity.max(1);
+        if let Some(q) = self.vars.iter().position(|&k| k >= nvar) {
+            return Err(err(format!(
+                "custom factor set {si}, factor {}: variable {} is out of range for {nvar} variables",
+                q / self.arity,
+                self.vars[q]
+            )));
+        }
+        let tot: usize = if n > 0 {
+            self.vars[..self.arity].iter().map(|&k| dof_of(k)).sum()
+        } else {
+            0
+        };
+        let (n_res, n_jac) = (n * self.dim, n * self.dim * tot);
+        let func = Python::attach(|py| self.func.clone_ref(py));
+        let evaluate = move |x: &[G], v: &[f64], res: &mut [f64], jac: Option<&mut [f64]>| {
+            Python::attach(|py| {
+                let r = (|| -> PyResult<()> {
+                    let mut xp = Vec::with_capacity(x.len() * G::PARAMS);
+                    for xk in x {
+                        xp.extend_from_slice(xk.params().as_ref());
+                    }
+                    let xa = PyArray1::from_vec(py, xp).reshape([x.len(), G::PARAMS])?;
+                    let va = PyArray1::from_slice(py, v);
+                    let out = func.call1(py, (xa, va, jac.is_some()))?;
+                    let out = out.bind(py);
+                    let t = out.cast::<PyTuple>().map_err(|_| {
+                        err(format!(
+                            "custom factor set {si}: the function must return (residuals, jacobians)"
+                        ))
+                    })?;
+                    let copy =
+                        |item: Bound<'_, PyAny>, want: usize, what: &str, dst: &mut [f64]| {
+                            let a: PyReadonlyArrayDyn<'_, f64> = item.extract()?;
+                            let sl = a.as_slice().map_err(|_| {
+                                err(format!(
+                                    "custom factor set {si}: {what} must be C-contiguous"
+                                ))
+                            })?;
+                            if sl.len() != want {
+                                return Err(err(format!(
+                                    "custom factor set {si}: {what} has {} values, expected {want}",
+                                    sl.len()
+                                )));
+                            }
+                            dst.copy_from_slice(sl);
+                            Ok(())
+                        };
+                    copy(t.get_item(0)?, n_res, "residuals", res)?;
+                    if let Some(j) = jac {
+                        copy(t.get_item(1)?, n_jac, "jacobians", j)?;
+                    }
+                    Ok(())
+                })();
+                r.map_err(|e| keep(failure, e))
+            })
+        };
+        Ok(CustomFactors {
+            vars: self.vars.clone(),
+            arity: self.arity,
+            dim: self.dim,
+            info: self.info.clone(),
+            robust: self.robust,
+            evaluate: Box::new(evaluate),
+        })
+    }
+}
+
+/// The optional inputs: vector variables, custom factor sets, progress.
+struct Extra<'py> {
+    vector_dims: Option<PyReadonlyArray1<'py, i64>>,
+    vector_x0: Option<PyReadonlyArray1<'py, f64>>,
+    vector_fixed: Option<PyReadonlyArray1<'py, bool>>,
+    custom: Vec<CustomSpec>,
+    progress: Option<Py<PyAny>>,
+}
+
+impl Extra<'_> {
+    fn vectors(&self) -> PyResult<Vectors> {
+        let dims: Vec<usize> = match &self.vector_dims {
+            None => Vec::new(),
+            Some(a) => a
+                .as_array()
+                .iter()
+                .enumerate()
+                .map(|(m, &k)| {
+                    if k < 1 {
+                        Err(err(format!("vector_dims[{m}] = {k} must be >= 1")))
+                    } else {
+                        Ok(k as usize)
+                    }
+                })
+                .collect::<PyResult<_>>()?,
+        };
+        let x0: Vec<f64> = self
+            .vector_x0
+            .as_ref()
+            .map_or_else(Vec::new, |a| a.as_array().iter().copied().collect());
+        let fixed: Vec<bool> = self.vector_fixed.as_ref().map_or_else(
+            || vec![false; dims.len()],
+            |a| a.as_array().iter().copied().collect(),
+        );
+        Ok(Vectors { dims, x0, fixed })
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run<'py, G>(
     py: Python<'py>,
@@ -100,6 +303,7 @@ fn run<'py, G>(
     prior_z: &PyReadonlyArray2<'py, f64>,
     prior_info: &PyReadonlyArray3<'py, f64>,
     opt: Options,
+    extra: &Extra<'py>,
 ) -> PyResult<Bound<'py, PyTuple>>
 where
     G: LieGroup<Scalar = f64> + Send + Sync,
@@ -153,7 +357,53 @@ where
             .map(G::Jacobian::copy_from)
             .collect(),
     };
-    let sol = py.detach(|| solve(&p, &opt)).map_err(|e| err(e.0))?;
+    let vectors = extra.vectors()?;
+    let nvar = n + vectors.dims.len();
+    let dof_of = |k: usize| if k < n { d } else { vectors.dims[k - n] };
+    // a Python exception raised by a callback, re-raised after the solve
+    let failure: Mutex<Option<PyErr>> = Mutex::new(None);
+    let mut sets = Vec::with_capacity(extra.custom.len());
+    for (si, c) in extra.custom.iter().enumerate() {
+        sets.push(c.to_set::<G>(si, nvar, &dof_of, &failure)?);
+    }
+    let pcb = extra.progress.as_ref().map(|f| f.clone_ref(py));
+    let mut progress = |h: &History| -> Result<(), SolveError> {
+        let Some(f) = &pcb else { return Ok(()) };
+        Python::attach(|py| {
+            let last = h.cost.len() - 1;
+            let row = (
+                h.iteration[last] as i64,
+                h.cost[last],
+                h.step_norm[last],
+                h.damping[last],
+                h.time[last],
+            );
+            // Ctrl-C reaches the solve here too
+            let r = py
+                .check_signals()
+                .and_then(|()| f.call1(py, row).map(|_| ()));
+            r.map_err(|e| keep(&failure, e))
+        })
+    };
+    let has_progress = pcb.is_some();
+    let res = py.detach(|| {
+        solve_with(
+            &p,
+            &vectors,
+            &mut sets,
+            &opt,
+            if has_progress {
+                Some(&mut progress)
+            } else {
+                None
+            },
+        )
+    });
+    drop(sets);
+    if let Some(e) = failure.lock().unwrap().take() {
+        return Err(e);
+    }
+    let sol = res.map_err(|e| err(e.0))?;
     let mut xo = Vec::with_capacity(n * np);
     for xk in &sol.x {
         xo.extend_from_slice(xk.params().as_ref());
@@ -172,16 +422,22 @@ where
     // whether a stopping rule was met (not the iteration limit, nor a damping
     // or trust radius beyond its bound): the solver's own verdict
     dict.set_item("converged", sol.converged)?;
-    PyTuple::new(py, [x.into_any(), dict.into_any()])
+    let v = PyArray1::from_vec(py, sol.vectors);
+    PyTuple::new(py, [x.into_any(), dict.into_any(), v.into_any()])
 }
 
 /// Optimizes a pose graph: between factors `e = Log(Z⁻¹ Xi⁻¹ Xj)` and
 /// priors `e = Log(Z⁻¹ Xi)`, cost `Σ ρ(eᵀΩe)`, on the group `gid`. Returns
-/// `(x (n, P) float64, history dict)` (see `liekit-solve`'s docs). Bad input
-/// is a `ValueError` naming the array and the row. The GIL is released
-/// while solving.
+/// `(x (n, P) float64, history dict, vectors float64 (Σ,))` (see
+/// `liekit-solve`'s docs). Keyword-only: vector variables (`vector_dims`
+/// int64 (k,), `vector_x0` float64 (Σ dims,), `vector_fixed` bool (k,)),
+/// numbered after the poses; `custom`, a list of custom factor sets (see
+/// `CustomSpec`); `progress(iteration, cost, step_norm, damping, time)`, called
+/// after every iteration. Bad input is a `ValueError` naming the array and
+/// the row; an exception raised by a callback is re-raised. The GIL is
+/// released while solving.
 #[pyfunction]
-#[pyo3(signature = (gid, x0, fixed, edges, z, info, prior_index, prior_z, prior_info, method, max_iterations, rel_tol, abs_tol, robust, robust_delta, verbose))]
+#[pyo3(signature = (gid, x0, fixed, edges, z, info, prior_index, prior_z, prior_info, method, max_iterations, rel_tol, abs_tol, robust, robust_delta, verbose, *, vector_dims=None, vector_x0=None, vector_fixed=None, custom=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn pgo_solve<'py>(
     py: Python<'py>,
@@ -201,6 +457,11 @@ fn pgo_solve<'py>(
     robust: &str,
     robust_delta: f64,
     verbose: bool,
+    vector_dims: Option<PyReadonlyArray1<'py, i64>>,
+    vector_x0: Option<PyReadonlyArray1<'py, f64>>,
+    vector_fixed: Option<PyReadonlyArray1<'py, bool>>,
+    custom: Option<Bound<'py, PyList>>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let method = Method::parse(method).ok_or_else(|| {
         err(format!(
@@ -212,20 +473,21 @@ fn pgo_solve<'py>(
             "rel_tol and abs_tol must be >= 0, got {rel_tol} and {abs_tol}"
         )));
     }
-    let robust = match robust {
-        "none" => Robust::None,
-        "huber" | "cauchy" if !(robust_delta > 0.0 && robust_delta.is_finite()) => {
-            return Err(err(format!(
-                "robust_delta must be positive and finite, got {robust_delta}"
-            )))
-        }
-        "huber" => Robust::Huber(robust_delta),
-        "cauchy" => Robust::Cauchy(robust_delta),
-        other => {
-            return Err(err(format!(
-                "robust must be 'none', 'huber' or 'cauchy', got {other:?}"
-            )))
-        }
+    let robust = parse_robust(robust, robust_delta, "")?;
+    let custom = match &custom {
+        None => Vec::new(),
+        Some(l) => l
+            .iter()
+            .enumerate()
+            .map(|(si, t)| CustomSpec::parse(si, &t))
+            .collect::<PyResult<_>>()?,
+    };
+    let extra = Extra {
+        vector_dims,
+        vector_x0,
+        vector_fixed,
+        custom,
+        progress: progress.map(|p| p.unbind()),
     };
     let opt = Options {
         method,
@@ -249,6 +511,7 @@ fn pgo_solve<'py>(
                 &prior_z,
                 &prior_info,
                 opt,
+                &extra,
             )
         };
     }

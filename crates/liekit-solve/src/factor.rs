@@ -145,9 +145,11 @@ pub(crate) fn linearize_edge<G: LieGroup<Scalar = f64>>(
 ///   order: `∂e/∂δ` with `δ` the right perturbation `X ∘ Exp(δ)` of a pose
 ///   (tangent `[ρ, φ]`) or the increment `x + δ` of a vector.
 ///
-/// An error aborts the solve and is returned by it.
+/// An error aborts the solve and is returned by it. `Send`, so that a caller
+/// can run the solve on another thread (the Python binding releases the GIL
+/// and takes it back inside the function).
 pub type Evaluate<'a, G> =
-    dyn FnMut(&[G], &[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), SolveError> + 'a;
+    dyn FnMut(&[G], &[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), SolveError> + Send + 'a;
 
 /// A set of factors of one kind whose residuals and Jacobians the caller
 /// computes, all factors at once (see [`Evaluate`]).

@@ -260,7 +260,7 @@ pub struct Vectors {
 /// A progress callback: called with the history after every iteration
 /// (and once with the initial entry); an error stops the solve and is
 /// returned by it.
-pub type Progress<'a> = dyn FnMut(&History) -> Result<(), SolveError> + 'a;
+pub type Progress<'a> = dyn FnMut(&History) -> Result<(), SolveError> + Send + 'a;
 
 /// Solves the pose graph `p` (between factors and priors). Errors name the
 /// bad input (index out of range, non-finite values, mismatched lengths).

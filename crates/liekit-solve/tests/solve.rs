@@ -342,7 +342,7 @@ where
         };
         let edges = p.edges.clone();
         let zs = p.z.clone();
-        let calls = std::cell::Cell::new(0usize);
+        let calls = std::sync::atomic::AtomicUsize::new(0);
         let set = CustomFactors {
             vars: edges.iter().flat_map(|&(i, j)| [i, j]).collect(),
             arity: 2,
@@ -352,7 +352,7 @@ where
             evaluate: Box::new(
                 |x: &[G], v: &[f64], res: &mut [f64], jac: Option<&mut [f64]>| {
                     assert!(v.is_empty());
-                    calls.set(calls.get() + 1);
+                    calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     let mut jac = jac;
                     for (k, &(i, j)) in edges.iter().enumerate() {
                         let (e, ji, jj) = between_residual(&x[i], &x[j], &zs[k]);
@@ -385,7 +385,7 @@ where
             );
         }
         assert!(max_dist(&got.x, &want.x) < 1e-9);
-        assert!(calls.get() >= got.history.cost.len());
+        assert!(calls.load(std::sync::atomic::Ordering::Relaxed) >= got.history.cost.len());
     }
 }
 

@@ -110,6 +110,15 @@ def pgo(args: argparse.Namespace, out: Any = None) -> int:
         f"{graph.num_edges} edges, {int(graph.fixed.sum())} fixed{fixed_note}; "
         f"loaded in {t_load:.3f} s\n"
     )
+
+    def progress(it: int, cost: float, step: float, damping: float, t: float) -> None:
+        # one line as each iteration ends (the solver calls back from the core)
+        if it == 0:
+            out.write(f"{'iter':>5} {'cost':>14} {'step':>13} {'damping':>13} {'time (s)':>9}\n")
+        step_s = _num(step if it else math.nan)
+        out.write(f"{it:>5} {cost:>14.8e} {step_s:>13} {_num(damping):>13} {t:>9.3f}\n")
+        out.flush()
+
     try:
         result = graph.solve(
             method=args.solver,
@@ -117,19 +126,11 @@ def pgo(args: argparse.Namespace, out: Any = None) -> int:
             rel_tol=args.rel_tol,
             robust=args.robust,
             robust_delta=args.robust_delta,
+            callback=None if args.quiet else progress,
         )
     except RuntimeError as e:
         raise CliError(one_line(e)) from None
     h = result.history
-    if not args.quiet:
-        out.write(f"{'iter':>5} {'cost':>14} {'step':>13} {'damping':>13} {'time (s)':>9}\n")
-        for k in range(len(h["cost"])):
-            step = float(h["step_norm"][k]) if k else math.nan
-            damp = float(h["damping"][k])
-            out.write(
-                f"{int(h['iteration'][k]):>5} {float(h['cost'][k]):>14.8e} {_num(step):>13} "
-                f"{_num(damp):>13} {float(h['time'][k]):>9.3f}\n"
-            )
     initial = graph.cost()
     final = graph.cost(result.x)
     status = "converged" if result.converged else "stopped at --max-iterations"

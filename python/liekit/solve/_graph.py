@@ -18,6 +18,8 @@ factors or variables.
 from __future__ import annotations
 
 import math
+import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -101,6 +103,10 @@ class SolveResult:
         bound): the core solver's own verdict.
     method : str
         ``"lm"``, ``"gn"`` or ``"dogleg"``.
+    vectors : tuple of ndarray
+        The optimized vector variables: one float64 array ``(k, m)`` per
+        :meth:`PoseGraph.add_vectors` call, in call order (empty without
+        vector variables). :meth:`vector` gives one by its index.
     """
 
     x: LieGroup
@@ -110,6 +116,21 @@ class SolveResult:
     iterations: int
     converged: bool
     method: str
+    vectors: tuple[NDArray[np.float64], ...] = field(default=(), repr=False)
+
+    def vector(self, index: int) -> NDArray[np.float64]:
+        """The optimized value ``(m,)`` of vector variable ``index`` (an index
+        returned by :meth:`PoseGraph.add_vectors`)."""
+        k = int(index)
+        sizes = [len(v) for v in self.vectors]
+        total = sum(sizes)
+        if not 0 <= k < total:
+            raise IndexError(f"vector index {index} is out of range for {total} vectors")
+        for v in self.vectors:
+            if k < len(v):
+                return v[k].copy()
+            k -= len(v)
+        raise AssertionError("unreachable")  # pragma: no cover
 
 
 def _group_of(group: Any) -> type[LieGroup]:
@@ -144,6 +165,106 @@ def _raw_of(group: type[LieGroup], params: _F64) -> _F64:
     if group is SE3:
         return np.concatenate([params[:, 4:7], params[:, 0:4]], axis=1)
     return params.copy()
+
+
+def _information(name: str, info: ArrayLike, m: int, D: int) -> _F64:
+    """``info`` as ``(m, D, D)`` float64 (``(D, D)`` broadcast), checked by
+    :func:`check_information` and symmetrized."""
+    a = np.asarray(info)
+    if a.dtype.kind not in "fiu" or a.dtype == np.bool_:
+        raise TypeError(f"{name} must be a real array, got dtype {a.dtype}")
+    a = a.astype(np.float64)
+    if a.shape == (D, D):
+        a = np.broadcast_to(a, (m, D, D))
+    if a.shape != (m, D, D):
+        raise ValueError(f"{name} must have shape ({m}, {D}, {D}) or ({D}, {D}), got {a.shape}")
+    a = np.ascontiguousarray(a)
+    bad = check_information(a)
+    if bad is not None:
+        raise ValueError(f"{name}[{bad[0]}] {bad[1]}")
+    return 0.5 * (a + np.swapaxes(a, 1, 2))
+
+
+def _check_robust(robust: str | None, robust_delta: float) -> str:
+    """The kernel's name for the core (``"none"`` for None), checked."""
+    kernel = "none" if robust is None else robust
+    if kernel not in _ROBUST:
+        raise ValueError(f"unknown robust kernel {robust!r}; choose from [None, 'huber', 'cauchy']")
+    if not (math.isfinite(robust_delta) and robust_delta > 0):
+        raise ValueError(f"robust_delta must be finite and > 0, got {robust_delta!r}")
+    return kernel
+
+
+def _robust_rho(kernel: str, delta: float, s2: _F64) -> _F64:
+    """``ρ(s²)`` of the core's kernels (liekit-solve ``Robust::eval``)."""
+    if kernel == "huber":
+        s = np.sqrt(s2)
+        return np.where(s <= delta, s2, 2.0 * delta * s - delta * delta)
+    if kernel == "cauchy":
+        return delta * delta * np.log1p(s2 / (delta * delta))
+    return s2
+
+
+class _CustomSet:
+    """One :meth:`PoseGraph.add_factor` call: the function, its slots, Ω, kernel."""
+
+    def __init__(
+        self,
+        fn: Callable[..., Any],
+        poses: list[_I64],
+        vectors: list[_I64],
+        vdims: list[int],
+        dim: int,
+        info: _F64 | None,
+        kernel: str,
+        delta: float,
+    ) -> None:
+        self.fn = fn
+        self.poses = poses
+        self.vectors = vectors
+        self.vdims = vdims
+        self.dim = dim
+        self.info = info
+        self.kernel = kernel
+        self.delta = delta
+        self.n = len((poses + vectors)[0])
+
+    def call(
+        self, group: type[LieGroup], X: _F64, V: _F64, voff: _I64, jacobians: bool
+    ) -> tuple[_F64, _F64 | None]:
+        """``fn`` on the poses ``X`` ``(n_poses, P)`` and the concatenated vectors
+        ``V``: residuals ``(n, dim)`` and, with ``jacobians``, the Jacobians side by
+        side ``(n, dim, Σ dof)``; shapes checked."""
+        args: list[Any] = [group.from_params(X[i]) for i in self.poses]
+        for i, m in zip(self.vectors, self.vdims, strict=True):
+            args.append(V[voff[i][:, None] + np.arange(m)])
+        out = self.fn(*args)
+        if not (isinstance(out, tuple) and len(out) == 2):
+            raise TypeError(
+                "a custom factor function must return (residuals, jacobians), "
+                f"got {type(out).__name__}"
+            )
+        e = np.ascontiguousarray(out[0], dtype=np.float64)
+        if e.shape != (self.n, self.dim):
+            raise ValueError(
+                f"custom factor residuals must have shape ({self.n}, {self.dim}), got {e.shape}"
+            )
+        if not jacobians:
+            return e, None
+        js = list(out[1])
+        dofs = [int(group.dof)] * len(self.poses) + self.vdims
+        if len(js) != len(dofs):
+            raise ValueError(
+                f"a custom factor function must return {len(dofs)} Jacobians (one a slot), "
+                f"got {len(js)}"
+            )
+        for s, (j, d) in enumerate(zip(js, dofs, strict=True)):
+            if np.shape(j) != (self.n, self.dim, d):
+                raise ValueError(
+                    f"custom factor Jacobian {s} must have shape ({self.n}, {self.dim}, {d}), "
+                    f"got {np.shape(j)}"
+                )
+        return e, np.ascontiguousarray(np.concatenate(js, axis=2), dtype=np.float64)
 
 
 class PoseGraph:
@@ -194,6 +315,11 @@ class PoseGraph:
         self._prior_i = np.zeros(0, dtype=np.int64)
         self._prior_z = np.zeros((0, self._P))
         self._prior_info = np.zeros((0, self._D, self._D))
+        # vector variables: one (k, m) block per add_vectors call
+        self._vec_blocks: list[_F64] = []
+        self._vec_dims = np.zeros(0, dtype=np.int64)
+        self._vec_fixed = np.zeros(0, dtype=bool)
+        self._factors: list[_CustomSet] = []
 
     def _raw_width(self) -> int:
         return {SE2: 3, SE3: 7}.get(self._group, self._P)
@@ -259,10 +385,32 @@ class PoseGraph:
         """Which variables are fixed ``(n,)`` bool."""
         return self._fixed.copy()
 
+    @property
+    def num_vectors(self) -> int:
+        """The number of vector variables."""
+        return len(self._vec_dims)
+
+    @property
+    def num_factor_sets(self) -> int:
+        """The number of custom factor sets (:meth:`add_factor` calls)."""
+        return len(self._factors)
+
+    @property
+    def vectors0(self) -> tuple[_F64, ...]:
+        """The initial values of the vector variables: one ``(k, m)`` array per
+        :meth:`add_vectors` call."""
+        return tuple(b.copy() for b in self._vec_blocks)
+
     def __repr__(self) -> str:
+        extra = ""
+        if self.num_vectors:
+            extra += f", vectors={self.num_vectors}"
+        if self._factors:
+            extra += f", factor_sets={len(self._factors)}"
         return (
             f"PoseGraph({self._group.__name__}, variables={self.num_variables}, "
-            f"edges={self.num_edges}, priors={self.num_priors}, fixed={int(self._fixed.sum())})"
+            f"edges={self.num_edges}, priors={self.num_priors}, fixed={int(self._fixed.sum())}"
+            f"{extra})"
         )
 
     # ---------------------------------------------------------------- builders
@@ -282,20 +430,7 @@ class PoseGraph:
         return np.ascontiguousarray(p.reshape(-1, self._P))
 
     def _information(self, name: str, info: ArrayLike, m: int) -> _F64:
-        D = self._D
-        a = np.asarray(info)
-        if a.dtype.kind not in "fiu" or a.dtype == np.bool_:
-            raise TypeError(f"{name} must be a real array, got dtype {a.dtype}")
-        a = a.astype(np.float64)
-        if a.shape == (D, D):
-            a = np.broadcast_to(a, (m, D, D))
-        if a.shape != (m, D, D):
-            raise ValueError(f"{name} must have shape ({m}, {D}, {D}) or ({D}, {D}), got {a.shape}")
-        a = np.ascontiguousarray(a)
-        bad = check_information(a)
-        if bad is not None:
-            raise ValueError(f"{name}[{bad[0]}] {bad[1]}")
-        return 0.5 * (a + np.swapaxes(a, 1, 2))
+        return _information(name, info, m, self._D)
 
     def add_variables(self, x0: LieGroup) -> _I64:
         """Adds variables with initial values ``x0`` (a batch ``(k,)`` or one element).
@@ -376,6 +511,136 @@ class PoseGraph:
         """Holds the variables ``indices`` (int, ``(k,)``) at their initial values."""
         self._fixed[_indices("indices", indices, self.num_variables)] = True
 
+    def add_vectors(self, values: ArrayLike) -> _I64:
+        """Adds plain vector variables ``v ∈ ℝᵐ`` (updated by ``v + δ``), with
+        initial values ``values`` ``(k, m)`` (or ``(m,)`` for one).
+
+        Vector variables have their own indices ``0, 1, …`` (separate from the
+        poses'); custom factors (:meth:`add_factor`) use them, e.g. landmark
+        positions, sensor biases or calibration parameters.
+
+        Returns
+        -------
+        ndarray, shape (k,), int64
+            The indices of the new vectors.
+        """
+        a = np.asarray(values)
+        if a.dtype.kind not in "fiu" or a.dtype == np.bool_:
+            raise TypeError(f"values must be a real array, got dtype {a.dtype}")
+        a = a.astype(np.float64)
+        if a.ndim == 1:
+            a = a[None, :]
+        if a.ndim != 2 or a.shape[1] == 0:
+            raise ValueError(f"values must have shape (k, m) with m >= 1, got {np.shape(values)}")
+        finite = np.isfinite(a).all(axis=1)
+        if not finite.all():
+            raise ValueError(f"values[{int(np.argmin(finite))}] is not finite")
+        n, k = self.num_vectors, len(a)
+        self._vec_blocks.append(np.ascontiguousarray(a))
+        self._vec_dims = np.concatenate([self._vec_dims, np.full(k, a.shape[1], dtype=np.int64)])
+        self._vec_fixed = np.concatenate([self._vec_fixed, np.zeros(k, dtype=bool)])
+        return np.arange(n, n + k, dtype=np.int64)
+
+    def fix_vectors(self, indices: ArrayLike) -> None:
+        """Holds the vector variables ``indices`` at their initial values."""
+        self._vec_fixed[_indices("indices", indices, self.num_vectors)] = True
+
+    def add_factor(
+        self,
+        fn: Callable[..., Any],
+        poses: Sequence[ArrayLike] = (),
+        vectors: Sequence[ArrayLike] = (),
+        *,
+        dim: int,
+        info: ArrayLike | None = None,
+        robust: str | None = None,
+        robust_delta: float = 1.0,
+    ) -> None:
+        """Adds a set of ``n`` user-defined factors of one kind, evaluated all at once.
+
+        Each factor ``k`` has residual ``e_k ∈ ℝ^dim`` over some poses and vector
+        variables and adds ``ρ(e_kᵀ Ω_k e_k)`` to the cost. ``fn`` computes
+        every factor of the set in one vectorized call::
+
+            e, jacobians = fn(X_1, …, X_a, v_1, …, v_b)
+
+        with ``X_s`` a batch ``(n,)`` of the graph's group (the poses in slot
+        ``s``: ``X[poses[s]]``) and ``v_t`` a float64 array ``(n, m_t)`` (the
+        vectors in slot ``t``); it returns ``e`` ``(n, dim)`` and one Jacobian a
+        slot, in slot order: ``(n, dim, D)`` for a pose, ``∂e/∂δ`` with the right
+        perturbation ``X ∘ Exp(δ)`` (tangent ``[ρ, φ]``, the convention of
+        liekit's Jacobians, e.g. ``between_jac``, ``act_jac``), and
+        ``(n, dim, m_t)`` for a vector, ``∂e/∂v``. The solver calls ``fn`` once
+        per linearization and once per cost evaluation (its Jacobians are then
+        unused); check them with :func:`check_factor`.
+
+        Parameters
+        ----------
+        fn : callable
+            The vectorized residual-and-Jacobian function.
+        poses : sequence of array_like of int, each shape (n,)
+            Pose indices, one array per pose slot.
+        vectors : sequence of array_like of int, each shape (n,)
+            Vector-variable indices, one array per vector slot; every vector of
+            a slot must have the same dimension.
+        dim : int ≥ 1
+            The residual dimension.
+        info : array_like, shape (n, dim, dim) or (dim, dim), optional
+            Information matrices (finite, symmetric, positive semi-definite);
+            default the identity.
+        robust : {None, "huber", "cauchy"}
+            A robust kernel on each factor's ``eᵀΩe``, threshold ``robust_delta``.
+
+        Examples
+        --------
+        A 2-D landmark ``l`` seen from pose ``X = (R, t)`` at ``z``:
+        ``e = Rᵀ(l − t) − z``, i.e. ``X⁻¹`` acting on ``l``; its Jacobians are
+        liekit's ``act_jac`` of the inverse::
+
+            def observe(X, l):
+                Xi = X.inverse()
+                p, (J_x, J_l) = Xi.act(l), Xi.act_jac(l)   # (see docs/solve.md)
+                ...
+
+        docs/solve.md has the complete, tested example.
+        """
+        if not callable(fn):
+            raise TypeError(f"fn must be callable, got {type(fn).__name__}")
+        if isinstance(dim, bool) or not isinstance(dim, (int, np.integer)) or dim < 1:
+            raise ValueError(f"dim must be an int >= 1, got {dim!r}")
+        dim = int(dim)
+        if isinstance(poses, (np.ndarray, int)) or isinstance(vectors, (np.ndarray, int)):
+            raise TypeError("poses and vectors must be sequences of index arrays (one per slot)")
+        slots_p = [_indices(f"poses[{s}]", a, self.num_variables) for s, a in enumerate(poses)]
+        slots_v = [_indices(f"vectors[{s}]", a, self.num_vectors) for s, a in enumerate(vectors)]
+        slots = slots_p + slots_v
+        if not slots:
+            raise ValueError("a factor needs at least one variable (poses or vectors)")
+        n = len(slots[0])
+        for s, a in enumerate(slots):
+            if len(a) != n:
+                raise ValueError(
+                    f"every slot needs one index per factor: slot 0 has {n}, slot {s} has {len(a)}"
+                )
+        vdims = []
+        for s, a in enumerate(slots_v):
+            d = self._vec_dims[a]
+            if len(d) and (d != d[0]).any():
+                k = int(np.argmax(d != d[0]))
+                raise ValueError(
+                    f"vectors[{s}]: factor {k} has a vector of dimension {int(d[k])}, "
+                    f"factor 0 one of {int(d[0])} (one dimension per slot)"
+                )
+            vdims.append(int(d[0]) if len(d) else 0)
+        if info is None:
+            om = None
+        else:
+            om = _information(f"info (dim {dim})", info, n, dim)
+        kernel = _check_robust(robust, robust_delta)
+        self._factors.append(
+            _CustomSet(fn, slots_p, slots_v, vdims, dim, om, kernel, float(robust_delta))
+        )
+
     # ------------------------------------------------------------------- cost
 
     def _params_of(self, x: LieGroup | None) -> _F64:
@@ -406,14 +671,55 @@ class PoseGraph:
         X = g.from_params(self._params_of(x))
         return np.asarray(g.from_params(self._prior_z).between(X[self._prior_i]).log())
 
-    def cost(self, x: LieGroup | None = None) -> float:
-        """The cost ``F(X) = Σ eᵀΩe`` over all factors (between factors and priors)
-        at ``x`` (default: the initial values); twice GTSAM's ``graph.error``."""
+    def _vec_offsets(self) -> _I64:
+        """Offset of each vector variable in the concatenated values."""
+        return np.concatenate([[0], np.cumsum(self._vec_dims)[:-1]]).astype(np.int64)
+
+    def _vec_flat(self, vectors: Sequence[ArrayLike] | None) -> _F64:
+        """The vector variables concatenated ``(Σ m,)``, from blocks shaped like
+        :attr:`vectors0` (default: the initial values)."""
+        if vectors is None:
+            blocks: Sequence[ArrayLike] = self._vec_blocks
+        else:
+            blocks = list(vectors)
+            if len(blocks) != len(self._vec_blocks) or any(
+                np.shape(b) != w.shape for b, w in zip(blocks, self._vec_blocks, strict=False)
+            ):
+                want = [w.shape for w in self._vec_blocks]
+                got = [np.shape(b) for b in blocks]
+                raise ValueError(f"vectors must be blocks of shapes {want}, got {got}")
+        if not len(blocks):
+            return np.zeros(0)
+        return np.ascontiguousarray(
+            np.concatenate([np.asarray(b, dtype=np.float64).ravel() for b in blocks])
+        )
+
+    def factor_residuals(
+        self, x: LieGroup | None = None, vectors: Sequence[ArrayLike] | None = None
+    ) -> list[_F64]:
+        """The residuals ``(n, dim)`` of each custom factor set at ``x`` and
+        ``vectors`` (default: the initial values), in :meth:`add_factor` order."""
+        X = self._params_of(x)
+        V = self._vec_flat(vectors)
+        voff = self._vec_offsets()
+        return [f.call(self._group, X, V, voff, False)[0] for f in self._factors]
+
+    def cost(self, x: LieGroup | None = None, vectors: Sequence[ArrayLike] | None = None) -> float:
+        """The cost ``F(X) = Σ eᵀΩe`` over all factors (between factors, priors,
+        and custom factors with their robust kernels ``Σ ρ(eᵀΩe)``) at ``x`` and
+        ``vectors`` (default: the initial values); twice GTSAM's ``graph.error``."""
         e = self.residuals(x)
         total = float(np.einsum("mi,mij,mj->", e, self._info, e))
         if self.num_priors:
             ep = self.prior_residuals(x)
             total += float(np.einsum("mi,mij,mj->", ep, self._prior_info, ep))
+        for f, r in zip(self._factors, self.factor_residuals(x, vectors), strict=True):
+            s2 = (
+                np.einsum("mi,mi->m", r, r)
+                if f.info is None
+                else np.einsum("mi,mij,mj->m", r, f.info, r)
+            )
+            total += float(_robust_rho(f.kernel, f.delta, s2).sum())
         return total
 
     # ------------------------------------------------------------------ solve
@@ -427,6 +733,7 @@ class PoseGraph:
         robust: str | None = None,
         robust_delta: float = 1.0,
         verbose: bool = False,
+        callback: Callable[[int, float, float, float, float], Any] | None = None,
     ) -> SolveResult:
         """Minimizes the cost from the initial values with the sparse solver of the core.
 
@@ -444,8 +751,16 @@ class PoseGraph:
         robust : {None, "huber", "cauchy"}
             A robust kernel ρ on each factor's squared Mahalanobis error
             ``s = eᵀΩe``, with threshold ``robust_delta`` (> 0).
+            It applies to the between factors (priors stay quadratic; custom
+            factors have their own, :meth:`add_factor`).
         verbose : bool
-            Let the solver print one line per iteration.
+            Print one line per iteration to ``sys.stderr`` as it ends
+            (iteration, cost, step norm, damping, time).
+        callback : callable, optional
+            ``callback(iteration, cost, step_norm, damping, time)``, called as
+            each iteration ends (and once for the initial state, iteration 0).
+            An exception it raises stops the solve and propagates; so does
+            Ctrl-C.
 
         Returns
         -------
@@ -462,19 +777,28 @@ class PoseGraph:
                 raise TypeError(f"{name} must be a real number, got {type(v).__name__}")
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name} must be finite and >= 0, got {v!r}")
-        kernel = "none" if robust is None else robust
-        if kernel not in _ROBUST:
-            raise ValueError(
-                f"unknown robust kernel {robust!r}; choose from [None, 'huber', 'cauchy']"
-            )
-        if not (math.isfinite(robust_delta) and robust_delta > 0):
-            raise ValueError(f"robust_delta must be finite and > 0, got {robust_delta!r}")
-        if self.num_variables == 0:
+        kernel = _check_robust(robust, robust_delta)
+        if callback is not None and not callable(callback):
+            raise TypeError(f"callback must be callable, got {type(callback).__name__}")
+        if self.num_variables == 0 and self.num_vectors == 0:
             raise ValueError("the graph has no variables")
         pgo_solve = getattr(_core, "pgo_solve", None)
         if pgo_solve is None:
             raise RuntimeError("this build of liekit._core has no pgo_solve (the sparse solver)")
-        x, history = pgo_solve(
+        progress = _progress(verbose, callback)
+        np_ = self.num_variables
+        voff = self._vec_offsets()
+        group = self._group
+        custom = []
+        for f in self._factors:
+            cols = f.poses + [np_ + v for v in f.vectors]
+            variables = np.ascontiguousarray(np.stack(cols, axis=1), dtype=np.int64)
+
+            def evaluate(X: _F64, V: _F64, jac: bool, f: _CustomSet = f) -> Any:
+                return f.call(group, X, V, voff, jac)
+
+            custom.append((variables, f.dim, f.info, f.kernel, f.delta, evaluate))
+        x, history, vflat = pgo_solve(
             int(self._group._gid),
             self._x0,
             self._fixed,
@@ -490,7 +814,12 @@ class PoseGraph:
             float(abs_tol),
             kernel,
             float(robust_delta),
-            bool(verbose),
+            False,
+            vector_dims=self._vec_dims,
+            vector_x0=self._vec_flat(None),
+            vector_fixed=self._vec_fixed,
+            custom=custom,
+            progress=progress,
         )
         hist = {k: np.asarray(v) for k, v in history.items()}
         missing = [k for k in _HISTORY_KEYS if k not in hist]
@@ -507,4 +836,40 @@ class PoseGraph:
             iterations=iterations,
             converged=converged,
             method=method,
+            vectors=self._vec_blocks_of(np.asarray(vflat, dtype=np.float64)),
         )
+
+    def _vec_blocks_of(self, flat: _F64) -> tuple[_F64, ...]:
+        """Concatenated vector values split into :attr:`vectors0`'s blocks."""
+        out = []
+        k = 0
+        for b in self._vec_blocks:
+            out.append(flat[k : k + b.size].reshape(b.shape).copy())
+            k += b.size
+        return tuple(out)
+
+
+def _progress(
+    verbose: bool, callback: Callable[..., Any] | None
+) -> Callable[[int, float, float, float, float], None] | None:
+    """The core's per-iteration callback: prints a line (``verbose``) and calls ``callback``."""
+    if not verbose and callback is None:
+        return None
+
+    def progress(it: int, cost: float, step: float, damping: float, t: float) -> None:
+        if verbose:
+            if it == 0:
+                print(
+                    f"{'iter':>5} {'cost':>22} {'step':>12} {'damping':>10} {'time':>9}",
+                    file=sys.stderr,
+                )
+            step_s = "-" if it == 0 else f"{step:12.4e}"
+            print(
+                f"{it:>5} {cost:>22.15e} {step_s:>12} {damping:>10.2e} {t:>9.4f}",
+                file=sys.stderr,
+                flush=True,
+            )
+        if callback is not None:
+            callback(it, cost, step, damping, t)
+
+    return progress
