@@ -48,6 +48,7 @@ pub mod align;
 pub mod batch;
 pub mod bspline;
 pub mod euler;
+pub mod g2o;
 pub mod lie;
 pub mod mat;
 pub mod mean;

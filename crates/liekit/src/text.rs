@@ -111,11 +111,15 @@ fn trim(mut s: &[u8]) -> &[u8] {
     s
 }
 
-fn token(s: &[u8]) -> String {
+/// A field as a `String` (lossy: fields are cut at ASCII bytes of valid
+/// UTF-8 in practice), for error messages.
+pub(crate) fn token(s: &[u8]) -> String {
     String::from_utf8_lossy(s).into_owned()
 }
 
-fn parse_f64(s: &[u8], utf8: bool) -> Option<f64> {
+/// A field as `f64` (`None` if it is not a number). With `utf8` the field is
+/// known to be valid UTF-8 (cut at ASCII bytes of a valid buffer).
+pub(crate) fn parse_f64(s: &[u8], utf8: bool) -> Option<f64> {
     if utf8 {
         // SAFETY: the chunk is valid UTF-8 and fields are cut at ASCII bytes
         // (blanks, commas, line ends, `#`), never inside a character.
@@ -129,12 +133,19 @@ fn parse_f64(s: &[u8], utf8: bool) -> Option<f64> {
     std::str::from_utf8(s).ok()?.parse::<f64>().ok()
 }
 
-fn parse_i64(s: &[u8]) -> Option<i64> {
+/// Whether a field is an integer's text, `[+-]digits` (of any size).
+pub(crate) fn is_integer(s: &[u8]) -> bool {
     let digits = match s {
         [b'+' | b'-', rest @ ..] => rest,
         _ => s,
     };
-    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+    !digits.is_empty() && digits.iter().all(u8::is_ascii_digit)
+}
+
+/// A field as `i64`: `[+-]digits` fitting in `i64`, else `None` (see
+/// [`is_integer`] to tell a non-integer from an overflow).
+pub(crate) fn parse_i64(s: &[u8]) -> Option<i64> {
+    if !is_integer(s) {
         return None;
     }
     // `i64::from_str` takes an optional sign and digits, and rejects overflow
