@@ -6,6 +6,7 @@
 //! `ValueError` naming the first bad index.
 
 mod element;
+mod g2o_py;
 mod geometry_py;
 mod ops;
 mod solve_py;
@@ -543,6 +544,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spline_py::register(m)?;
     geometry_py::register(m)?;
     text_py::register(m)?;
+    g2o_py::register(m)?;
     solve_py::register(m)?;
     let groups = pyo3::types::PyDict::new(m.py());
     for (name, gid, dof, params, point, matrix) in ops::groups() {

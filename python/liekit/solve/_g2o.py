@@ -12,9 +12,10 @@ Lines (whitespace-separated, ``#`` starts a comment line)::
 
 The information matrix is its upper triangle, row by row, in g2o's error order:
 SE2 ``[x, y, θ]`` (= liekit's ``[ρx, ρy, θ]``), SE3 ``[x, y, z, qx, qy, qz]``,
-used as given in liekit's ``[ρ, φ]`` order (translation block first). Parsing is
-vectorized: the lines are grouped by tag and each group is converted by NumPy
-at once.
+used as given in liekit's ``[ρ, φ]`` order (translation block first). The bytes
+are scanned once in Rust (``liekit::g2o``: lines grouped by tag, ids and numbers
+parsed with the bits of Python's ``int``/``float``); the checks across lines
+(duplicate ids, unknown vertices, information matrices, …) are NumPy's.
 """
 
 from __future__ import annotations
@@ -24,9 +25,8 @@ import warnings
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from .. import SE2, SE3
+from .. import SE2, SE3, _core
 from .._base import LieGroup
 from ._graph import PoseGraph, check_information
 
@@ -56,40 +56,10 @@ class G2OFileError(ValueError):
         super().__init__(f"{where}: {message}")
 
 
-def _floats(path: Any, tag: str, lines: NDArray[np.int64], rows: list[list[str]]) -> Any:
-    """The fields of ``rows`` (one list of strings per line) as float64 ``(k, w)``;
-    an unparsable or non-finite number is an error naming its line."""
-    try:
-        a = np.array(rows, dtype=str).astype(np.float64)
-    except ValueError:
-        for ln, row in zip(lines, rows, strict=True):
-            for tok in row:
-                try:
-                    float(tok)
-                except ValueError:
-                    raise G2OFileError(path, int(ln), f"{tag}: {tok!r} is not a number") from None
-        raise  # pragma: no cover - numpy refused what float() accepts
-    finite = np.isfinite(a).all(axis=1)
-    if not finite.all():
-        k = int(np.argmin(finite))
-        raise G2OFileError(path, int(lines[k]), f"{tag}: non-finite number")
-    return a
-
-
-def _ints(path: Any, tag: str, lines: NDArray[np.int64], rows: list[list[str]]) -> Any:
-    """Integer fields (vertex ids) ``(k, w)`` int64, or an error naming the line."""
-    try:
-        return np.array(rows, dtype=str).astype(np.int64)
-    except (ValueError, OverflowError):
-        for ln, row in zip(lines, rows, strict=True):
-            for tok in row:
-                try:
-                    int(tok)
-                except ValueError:
-                    raise G2OFileError(
-                        path, int(ln), f"{tag}: vertex id {tok!r} is not an integer"
-                    ) from None
-        raise G2OFileError(path, None, f"{tag}: a vertex id is out of range") from None
+def _raise(path: Any, error: tuple[int, str] | None) -> None:
+    """Raises a problem the scanner found, ``(line, message)``, if there is one."""
+    if error is not None:
+        raise G2OFileError(path, int(error[0]), error[1])
 
 
 def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
@@ -119,58 +89,41 @@ def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
         Naming every unknown tag and how many lines carry it; those lines are
         skipped.
     """
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
-    groups: dict[str, tuple[list[int], list[list[str]]]] = {}
-    for ln, line in enumerate(text.splitlines(), start=1):
-        toks = line.split()
-        if not toks or toks[0].startswith("#"):
-            continue
-        entry = groups.setdefault(toks[0], ([], []))
-        entry[0].append(ln)
-        entry[1].append(toks[1:])
-    unknown = {
-        t: len(v[0])
-        for t, v in groups.items()
-        if t not in _VERTEX and t not in _EDGE and t != "FIX"
-    }
+    with open(path, "rb") as f:
+        data = f.read()
+    # one pass in Rust: lines grouped by tag, ids and numbers parsed, the first bad
+    # line of each kind kept (raised below in this function's order); not UTF-8 is
+    # the UnicodeDecodeError of open(..., encoding="utf-8")
+    groups = _core.g2o_scan(data)
+    unknown = groups.pop("unknown")
     if unknown:
-        listed = ", ".join(f"{t} ({c} line{'s' if c != 1 else ''})" for t, c in unknown.items())
+        listed = ", ".join(f"{t} ({c} line{'s' if c != 1 else ''})" for t, c, _ in unknown)
         warnings.warn(f"{os.fspath(path)}: skipped unknown g2o tags: {listed}", stacklevel=2)
     # the group: of the first vertex or edge line; a line of the other group is an error
-    known = [(groups[t][0][0], t) for t in (*_VERTEX, *_EDGE) if t in groups]
+    known = [(int(groups[t][0][0]), t) for t in (*_VERTEX, *_EDGE) if t in groups]
     if not known:
         raise G2OFileError(path, None, "no VERTEX_SE2 or VERTEX_SE3:QUAT line")
     first_tag = min(known)[1]
     group = (_VERTEX.get(first_tag) or _EDGE[first_tag])[0]
-    for _, t in sorted(known):
+    for line, t in sorted(known):
         g = (_VERTEX.get(t) or _EDGE[t])[0]
         if g is not group:
             raise G2OFileError(
                 path,
-                groups[t][0][0],
+                line,
                 f"{t} in a file of {group.__name__} lines ({first_tag}): one group per file",
             )
     vtag, etag = _TAGS[group]
     if vtag not in groups:
         raise G2OFileError(path, None, f"no {vtag} line")
     for tag in (vtag, etag):
-        if tag not in groups:
-            continue
-        want = (_VERTEX.get(tag) or _EDGE[tag])[1]
-        lines, rows = groups[tag]
-        counts = np.fromiter((len(r) for r in rows), dtype=np.int64, count=len(rows))
-        bad = counts != want
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise G2OFileError(
-                path, lines[k], f"{tag} needs {want} fields after the tag, got {int(counts[k])}"
-            )
+        if tag in groups:
+            _raise(path, groups[tag][3])
     # vertices
-    vlines = np.asarray(groups[vtag][0], dtype=np.int64)
-    vrows = groups[vtag][1]
-    ids = _ints(path, vtag, vlines, [r[:1] for r in vrows])[:, 0]
-    vraw = _floats(path, vtag, vlines, [r[1:] for r in vrows])
+    vlines, vid, vraw, _, id_error, value_error = groups[vtag]
+    _raise(path, id_error)
+    ids = vid[:, 0]
+    _raise(path, value_error)
     order = np.argsort(ids, kind="stable")
     sid = ids[order]
     dup = np.nonzero(sid[1:] == sid[:-1])[0]
@@ -193,9 +146,8 @@ def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
     graph._add_variables(vparams, ids, vraw)
     # edges
     if etag in groups:
-        elines = np.asarray(groups[etag][0], dtype=np.int64)
-        erows = groups[etag][1]
-        eid = _ints(path, etag, elines, [r[:2] for r in erows])
+        elines, eid, vals, _, id_error, value_error = groups[etag]
+        _raise(path, id_error)
         ij = index_of(etag, elines, eid)
         self_loop = ij[:, 0] == ij[:, 1]
         if self_loop.any():
@@ -203,7 +155,7 @@ def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
             raise G2OFileError(
                 path, int(elines[k]), f"{etag}: edge from vertex {int(eid[k, 0])} to itself"
             )
-        vals = _floats(path, etag, elines, [r[2:] for r in erows])
+        _raise(path, value_error)
         w = 3 if group is SE2 else 7
         zraw, upper = vals[:, :w], vals[:, w:]
         zparams = _params(path, group, etag, elines, zraw)
@@ -218,14 +170,11 @@ def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
         graph._add_between(ij[:, 0], ij[:, 1], group.from_params(zparams), info, zraw)
     # fixed vertices
     if "FIX" in groups:
-        flines, frows = groups["FIX"]
-        empty = [ln for ln, r in zip(flines, frows, strict=True) if not r]
-        if empty:
-            raise G2OFileError(path, empty[0], "FIX needs at least one vertex id")
-        lens = np.fromiter((len(r) for r in frows), dtype=np.int64, count=len(frows))
-        flat_lines = np.repeat(np.asarray(flines, dtype=np.int64), lens)
-        fids = _ints(path, "FIX", flat_lines, [[t] for r in frows for t in r])
-        graph.fix(index_of("FIX", flat_lines, fids)[:, 0])
+        flines, fids, counts, empty, id_error = groups["FIX"]
+        _raise(path, empty)
+        _raise(path, id_error)
+        flat_lines = np.repeat(flines, counts)
+        graph.fix(index_of("FIX", flat_lines, fids[:, None])[:, 0])
     return graph
 
 
