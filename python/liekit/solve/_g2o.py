@@ -164,10 +164,17 @@ def read_g2o(path: str | os.PathLike[str]) -> PoseGraph:
         r_idx, c_idx = np.triu_indices(D)
         info[:, r_idx, c_idx] = upper
         info[:, c_idx, r_idx] = upper
-        bad = check_information(info)
-        if bad is not None:
-            raise G2OFileError(path, int(elines[bad[0]]), f"{etag}: information matrix {bad[1]}")
-        graph._add_between(ij[:, 0], ij[:, 1], group.from_params(zparams), info, zraw)
+        z = group.from_params(zparams)
+        try:
+            graph._add_between(ij[:, 0], ij[:, 1], z, info, zraw)
+        except ValueError:
+            # the graph checks every matrix (check_information, once): name the line
+            bad = check_information(info)
+            if bad is None:  # pragma: no cover - nothing else is wrong by now
+                raise
+            raise G2OFileError(
+                path, int(elines[bad[0]]), f"{etag}: information matrix {bad[1]}"
+            ) from None
     # fixed vertices
     if "FIX" in groups:
         flines, fids, counts, empty, id_error = groups["FIX"]
