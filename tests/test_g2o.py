@@ -266,6 +266,270 @@ def test_a_file_without_vertices_is_an_error(tmp_path):
         read_g2o(write(tmp_path, "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"))
 
 
+def _same_graph(a: PoseGraph, b: PoseGraph) -> None:
+    assert a.group is b.group
+    for k in ("_x0", "_z", "_edges", "_info", "_raw_z", "_raw_x0", "_ids", "_fixed"):
+        x, y = getattr(a, k), getattr(b, k)
+        assert x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes(), k
+
+
+@pytest.mark.parametrize(
+    "convert",
+    [
+        lambda t: t.replace("\n", "\r\n"),
+        lambda t: t.replace("\n", "\r"),
+        lambda t: "\ufeff" + t,
+        lambda t: t.replace(" ", "\t"),
+        lambda t: t.replace(" ", " \t  ").replace("\n", " \n\n  \t\n# comment 1 2\n  #x\n"),
+        lambda t: t.replace("\n", "\x0c"),  # str.splitlines breaks at form feeds
+        lambda t: t.rstrip("\n"),
+    ],
+    ids=["crlf", "lone-cr", "bom", "tabs", "blanks-and-comments", "form-feed", "no-final-newline"],
+)
+@pytest.mark.parametrize("text", [SE2_TEXT, SE3_TEXT], ids=["SE2", "SE3"])
+def test_line_ends_bom_tabs_and_comments_read_the_same(tmp_path, text, convert):
+    want = read_g2o(write(tmp_path, text, "a.g2o"))
+    p = tmp_path / "b.g2o"
+    p.write_bytes(convert(text).encode("utf-8"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a BOM is not an unknown tag "\ufeff#"
+        _same_graph(read_g2o(p), want)
+
+
+def test_line_numbers_count_crlf_once_and_lone_cr(tmp_path):
+    text = "# h\r\nVERTEX_SE2 0 0 0 0\r\rVERTEX_SE2 1 0 0 0\nVERTEX_SE2 1 0 0 0\n"
+    p = tmp_path / "c.g2o"
+    p.write_bytes(text.encode())
+    with pytest.raises(G2OFileError, match="duplicate vertex id 1") as info:
+        read_g2o(p)
+    assert info.value.line == 5
+
+
+def test_a_hash_after_the_tag_is_not_a_comment(tmp_path):
+    text = _replace_line(SE2_TEXT, 3, "VERTEX_SE2 3 1.0 0.1 0.2 # pose")
+    with pytest.raises(G2OFileError, match="needs 4 fields after the tag, got 6") as info:
+        read_g2o(write(tmp_path, text))
+    assert info.value.line == 3
+
+
+def test_python_number_syntax_is_kept(tmp_path):
+    """Underscores between digits (Python's ``int``/``float``), signs, exponents."""
+    text = "VERTEX_SE2 +1_0 1_0.5 -.5e1 5.\nVERTEX_SE2 -0007 1E+2 +0 -0\nFIX 1_0\n"
+    g = read_g2o(write(tmp_path, text))
+    np.testing.assert_array_equal(g.ids, [10, -7])
+    np.testing.assert_array_equal(g._raw_x0, [[10.5, -5.0, 5.0], [100.0, 0.0, -0.0]])
+    np.testing.assert_array_equal(g.fixed, [True, False])
+
+
+SCAN_ERRORS = [
+    # (file text, line or None, the whole message after the location)
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 3 1.0 0.1"),
+        3,
+        "VERTEX_SE2 needs 4 fields after the tag, got 3",
+    ),
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 3 1 2 3 4"),
+        3,
+        "VERTEX_SE2 needs 4 fields after the tag, got 5",
+    ),
+    (_replace_line(SE2_TEXT, 6, "EDGE_SE2"), 6, "EDGE_SE2 needs 11 fields after the tag, got 0"),
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 x 1.0 0.1 0.2"),
+        3,
+        "VERTEX_SE2: vertex id 'x' is not an integer",
+    ),
+    (
+        _replace_line(SE2_TEXT, 3, 'VERTEX_SE2 "a 1.0 0.1 0.2'),
+        3,
+        "VERTEX_SE2: vertex id '\"a' is not an integer",
+    ),
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 'a 1.0 0.1 0.2"),
+        3,
+        'VERTEX_SE2: vertex id "\'a" is not an integer',
+    ),
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 3 1.0 0,1 0.2"),
+        3,
+        "VERTEX_SE2: '0,1' is not a number",
+    ),
+    (
+        _replace_line(SE2_TEXT, 3, "VERTEX_SE2 3 1.0 \u00e9 0.2"),
+        3,
+        "VERTEX_SE2: '\u00e9' is not a number",
+    ),
+    (_replace_line(SE2_TEXT, 4, "VERTEX_SE2 7 2.0 -inf 0"), 4, "VERTEX_SE2: non-finite number"),
+    (_replace_line(SE2_TEXT, 4, "VERTEX_SE2 7 2.0 1e309 0"), 4, "VERTEX_SE2: non-finite number"),
+    (
+        _replace_line(SE2_TEXT, 4, "VERTEX_SE2 9223372036854775808 2.0 0 0"),
+        4,
+        "VERTEX_SE2: a vertex id is out of range",
+    ),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 7.0 1 0 0 1 0 0 1 0 1"),
+        6,
+        "EDGE_SE2: vertex id '7.0' is not an integer",
+    ),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 7 1 0 0 1 0 0 1 0 one"),
+        6,
+        "EDGE_SE2: 'one' is not a number",
+    ),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 7 1 0 0 1 0 0 1 0 NaN"),
+        6,
+        "EDGE_SE2: non-finite number",
+    ),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 -9223372036854775809 1 0 0 1 0 0 1 0 1"),
+        6,
+        "EDGE_SE2: a vertex id is out of range",
+    ),
+    (_replace_line(SE2_TEXT, 8, "FIX 10 y"), 8, "FIX: vertex id 'y' is not an integer"),
+    (
+        _replace_line(SE2_TEXT, 8, "FIX 10 99999999999999999999"),
+        8,
+        "FIX: a vertex id is out of range",
+    ),
+    (_replace_line(SE2_TEXT, 8, "FIX"), 8, "FIX needs at least one vertex id"),
+    (_replace_line(SE2_TEXT, 8, "FIX 10 11"), 8, "FIX: unknown vertex id 11"),
+    (_replace_line(SE2_TEXT, 4, "VERTEX_SE2 3 2.0 0 0"), 4, "VERTEX_SE2: duplicate vertex id 3"),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 8 1 0 0 1 0 0 1 0 1"),
+        6,
+        "EDGE_SE2: unknown vertex id 8",
+    ),
+    (
+        _replace_line(SE2_TEXT, 6, "EDGE_SE2 3 3 1 0 0 1 0 0 1 0 1"),
+        6,
+        "EDGE_SE2: edge from vertex 3 to itself",
+    ),
+    (
+        _replace_line(SE2_TEXT, 8, "VERTEX_SE3:QUAT 1 0 0 0 0 0 0 1"),
+        8,
+        "VERTEX_SE3:QUAT in a file of SE2 lines (VERTEX_SE2): one group per file",
+    ),
+    (
+        _replace_line(SE3_TEXT, 2, "VERTEX_SE3:QUAT 5 1 0.1 -0.2 0 0 0 0"),
+        2,
+        "VERTEX_SE3:QUAT: zero quaternion",
+    ),
+    (
+        _replace_line(SE3_TEXT, 4, "EDGE_SE3:QUAT 0 5 0 0 0 0 0 0 0 " + " ".join(["1"] * 21)),
+        4,
+        "EDGE_SE3:QUAT: zero quaternion",
+    ),
+    (
+        _replace_line(SE3_TEXT, 5, "EDGE_SE3:QUAT 5 2 1 0 0 0 0 0 1 1"),
+        5,
+        "EDGE_SE3:QUAT needs 30 fields after the tag, got 10",
+    ),
+    ("# nothing\nFIX 0\n", None, "no VERTEX_SE2 or VERTEX_SE3:QUAT line"),
+    ("EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n", None, "no VERTEX_SE2 line"),
+]
+
+
+@pytest.mark.parametrize(("text", "line", "msg"), SCAN_ERRORS, ids=[m[2] for m in SCAN_ERRORS])
+def test_every_message_in_full_with_its_line(tmp_path, text, line, msg):
+    path = write(tmp_path, text)
+    with pytest.raises(G2OFileError) as info:
+        read_g2o(path)
+    where = str(path) if line is None else f"{path}, line {line}"
+    assert str(info.value) == f"{where}: {msg}"
+    assert info.value.line == line
+
+
+ORDER = [
+    # several problems: which one is reported (the order of the checks)
+    (
+        "VERTEX_SE2 0 x 0 0\nVERTEX_SE2 1 0 0\nEDGE_SE2 0 1 1\n",
+        2,
+        "VERTEX_SE2 needs 4 fields after the tag, got 3",
+    ),
+    ("VERTEX_SE2 0 x 0 0\nEDGE_SE2 0 1 1\n", 2, "EDGE_SE2 needs 11 fields after the tag, got 3"),
+    ("VERTEX_SE2 0 x 0 0\nVERTEX_SE2 y 0 0 0\n", 2, "VERTEX_SE2: vertex id 'y' is not an integer"),
+    (
+        "VERTEX_SE2 99999999999999999999 0 0 0\nVERTEX_SE2 y 0 0 0\n",
+        2,
+        "VERTEX_SE2: vertex id 'y' is not an integer",
+    ),
+    ("VERTEX_SE2 0 inf 0 0\nVERTEX_SE2 1 0 z 0\n", 2, "VERTEX_SE2: 'z' is not a number"),
+    ("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 0 0 z 0\n", 2, "VERTEX_SE2: 'z' is not a number"),
+    (
+        "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\nEDGE_SE2 0 x 0 0 0 1 0 0 1 0 z\n",
+        3,
+        "EDGE_SE2: vertex id 'x' is not an integer",
+    ),
+    (
+        "VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 0 0 0 1 0 0 1 0 z\nEDGE_SE2 0 5 0 0 0 1 0 0 1 0 1\n",
+        3,
+        "EDGE_SE2: unknown vertex id 5",
+    ),
+    (
+        "VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 0 0 0 1 0 0 1 0 z\n",
+        2,
+        "EDGE_SE2: edge from vertex 0 to itself",
+    ),
+    (
+        "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\nFIX\nEDGE_SE2 0 1 0 0 0 1 0 0 1 0 z\n",
+        4,
+        "EDGE_SE2: 'z' is not a number",
+    ),
+    ("VERTEX_SE2 0 0 0 0\nFIX 0 x\nFIX\n", 3, "FIX needs at least one vertex id"),
+]
+
+
+@pytest.mark.parametrize(("text", "line", "msg"), ORDER, ids=[m[2] for m in ORDER])
+def test_the_first_check_that_fails_is_reported(tmp_path, text, line, msg):
+    path = write(tmp_path, text)
+    with pytest.raises(G2OFileError) as info:
+        read_g2o(path)
+    assert str(info.value) == f"{path}, line {line}: {msg}"
+
+
+def test_unknown_tags_warn_before_an_error_in_order_of_appearance(tmp_path):
+    text = "B 1\nVERTEX_SE2 0 0 0\nA 1\nB 2\n"
+    with pytest.warns(UserWarning) as rec, pytest.raises(G2OFileError, match="got 3"):
+        read_g2o(write(tmp_path, text))
+    assert str(rec[0].message).endswith("skipped unknown g2o tags: B (2 lines), A (1 line)")
+
+
+def test_a_file_that_is_not_utf8_is_a_unicode_decode_error(tmp_path):
+    p = tmp_path / "bad.g2o"
+    data = SE2_TEXT.encode() + b"# \xff\xfe\n"
+    p.write_bytes(data)
+    with pytest.raises(UnicodeDecodeError) as info:
+        read_g2o(p)
+    with pytest.raises(UnicodeDecodeError) as want:
+        p.read_text(encoding="utf-8")
+    assert str(info.value) == str(want.value)
+    assert isinstance(info.value, ValueError)
+
+
+def test_a_huge_file_reads_correctly(tmp_path):
+    rng = np.random.default_rng(7)
+    n, m = 20_000, 100_000
+    xs = rng.normal(size=(n, 3)) * 10
+    i = rng.integers(0, n, size=m)
+    j = (i + rng.integers(1, n, size=m)) % n
+    z = rng.normal(size=(m, 3))
+    lines = [f"VERTEX_SE2 {k} {x!r} {y!r} {t!r}" for k, (x, y, t) in enumerate(xs.tolist())]
+    lines += [
+        f"EDGE_SE2 {a} {b} {p!r} {q!r} {r!r} 2 0.5 0 3 0 4"
+        for a, b, (p, q, r) in zip(i.tolist(), j.tolist(), z.tolist(), strict=True)
+    ]
+    path = write(tmp_path, "\r\n".join(lines) + "\r\nFIX 0 5\r\n")
+    t = time.perf_counter()
+    g = read_g2o(path)
+    assert time.perf_counter() - t < 5.0
+    assert g.num_variables == n and g.num_edges == m
+    assert g._raw_x0.tobytes() == xs.tobytes() and g._raw_z.tobytes() == z.tobytes()
+    np.testing.assert_array_equal(g.edges, np.stack([i, j], axis=1))
+    np.testing.assert_array_equal(g.information[-1], [[2, 0.5, 0], [0.5, 3, 0], [0, 0, 4]])
+    assert np.flatnonzero(g.fixed).tolist() == [0, 5]
+
+
 def test_a_missing_file_is_an_oserror(tmp_path):
     with pytest.raises(FileNotFoundError):
         read_g2o(tmp_path / "missing.g2o")
