@@ -345,11 +345,7 @@ mod tests {
         assert_eq!(v.ids, [3, -4]);
         assert_eq!(v.values, [1.0, 2.0, 3.0, 1e5, 0.5, 5.0]);
         assert_eq!(
-            (
-                v.field_count.clone(),
-                v.id_error.clone(),
-                v.value_error.clone()
-            ),
+            (v.field_count, v.id_error.clone(), v.value_error.clone()),
             (None, None, None)
         );
         let e = &t.blocks[1];
