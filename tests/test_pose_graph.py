@@ -193,8 +193,9 @@ class FakeSolver:
     def __init__(self):
         self.args = None
 
-    def __call__(self, *args):
+    def __call__(self, *args, **kwargs):
         self.args = args
+        self.kwargs = kwargs
         x0 = args[1]
         n_it = 2
         hist = {
@@ -207,7 +208,7 @@ class FakeSolver:
             "factorize_time": np.zeros(3),
             "converged": True,
         }
-        return x0.copy(), hist
+        return x0.copy(), hist, np.zeros(0)
 
 
 def test_solve_passes_the_shared_interface_arguments(monkeypatch):
@@ -220,7 +221,10 @@ def test_solve_passes_the_shared_interface_arguments(monkeypatch):
                 robust_delta=2.5, verbose=True)  # fmt: skip
     gid, x0, fixed, edges, z, info, pi, pz, pinfo, method, it, rt, at, rob, rd, verb = fake.args
     assert gid == SE3._gid and method == "dogleg" and it == 7 and rob == "huber"
-    assert (rt, at, rd, verb) == (1e-8, 1e-9, 2.5, True)
+    # verbose is printed from Python by the progress callback, not by the core
+    assert (rt, at, rd, verb) == (1e-8, 1e-9, 2.5, False)
+    assert callable(fake.kwargs["progress"]) and fake.kwargs["custom"] == []
+    assert fake.kwargs["vector_dims"].shape == (0,) and fake.kwargs["vector_x0"].shape == (0,)
     for a, dt, shape in [
         (x0, np.float64, (5, 7)),
         (fixed, np.bool_, (5,)),

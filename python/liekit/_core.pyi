@@ -272,9 +272,19 @@ def parse_table(
     data: bytes, ncols: int, commas: bool, at_least: bool = False, int_first: bool = False
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64] | None]: ...
 
+# ---- g2o pose-graph files (crates/liekit/src/g2o.rs, bound in g2o_py.rs): one
+# pass over the bytes, lines grouped by tag; per known tag (lines, ids, values,
+# count_error, id_error, value_error), "FIX" -> (lines, ids, counts,
+# empty_error, id_error), "unknown" -> [(tag, count, first_line)]; each error
+# None or (line, message). liekit.solve.read_g2o builds the graph from it.
+__all__ += ["g2o_scan"]
+
+def g2o_scan(data: bytes) -> dict[str, Any]: ...
+
 # ---- pose-graph optimization (crates/liekit-py/src/solve_py.rs, solver in
 # crates/liekit-solve): between factors e = Log(Z⁻¹ Xi⁻¹ Xj), priors
-# e = Log(Z⁻¹ Xi), cost Σ ρ(eᵀΩe); returns (x (n, P) float64, history) with
+# e = Log(Z⁻¹ Xi), custom factor sets and vector variables (keywords), cost
+# Σ ρ(eᵀΩe); returns (x (n, P) float64, history, vectors (Σ,) float64) with
 # history keys iteration (int64), cost, step_norm, damping, time,
 # linearize_time, factorize_time (float64), one entry per iteration, and
 # converged (bool: a stopping rule was met)

@@ -28,6 +28,7 @@
 //! | [`mean`] | chordal and geodesic means |
 //! | [`align`] | Wahba/Kabsch and Umeyama alignment |
 //! | [`text`] | numeric text tables (trajectory files) parsed into `f64` rows, naming the first bad line |
+//! | [`g2o`] | g2o pose-graph files scanned in one pass: lines grouped by tag, ids and numbers parsed, bad lines named |
 //!
 //! The Python bindings (`crates/liekit-py`) bind each operation once for
 //! every group; `docs/extending.md` is the recipe for adding an operation or
