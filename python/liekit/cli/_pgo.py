@@ -34,7 +34,7 @@ def add_pgo_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
         "pgo",
         help="optimize a g2o pose graph (SE2, SE3:QUAT) with liekit's sparse solver",
         usage=(
-            "%(prog)s FILE.g2o [--out OUT.g2o] [--solver lm|gn|dogleg] "
+            "%(prog)s FILE.g2o [--out OUT.g2o] [--solver dogleg|lm|gn] "
             "[--max-iterations N] [--plot PNG]"
         ),
         description=(
@@ -50,7 +50,7 @@ def add_pgo_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     p.add_argument("--out", "-o", metavar="OUT.g2o", help="write the optimized graph here")
     p.add_argument(
         "--solver",
-        choices=("lm", "gn", "dogleg"),
+        choices=("dogleg", "lm", "gn"),
         default="dogleg",
         help="Levenberg-Marquardt, Gauss-Newton or Powell's dogleg trust region (default)",
     )
