@@ -98,7 +98,16 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(os.environ.get("LIEKIT_G2O_DATA", ROOT.parent / "shared" / "data" / "g2o"))
 DATASETS = ["intel.g2o", "parking-garage.g2o", "sphere2500.g2o"]
 #: small public g2o pose graphs shipped in GTSAM's wheel (``gtsam/Data``), for ``--extra``
-EXTRA = ["pose2example.txt", "noisyToyGraph.txt", "pose3example.txt", "pose3example-grid.txt"]
+EXTRA = [
+    "pose2example.txt",
+    "noisyToyGraph.txt",
+    "pose3example.txt",
+    "pose3example-grid.txt",
+    "pose3example-offdiagonal.txt",
+    "pose3Localizationexample.txt",
+    "toyExample.g2o",
+    "Klaus3.g2o",
+]
 
 #: every solver configuration, in table order
 SOLVERS = [
@@ -737,16 +746,22 @@ def main(argv: list[str] | None = None) -> list[str]:
     out = ["## Pose-graph optimization: liekit, GTSAM, g2o", "", f"Before: {load_average()}", ""]
     print("\n".join(out), flush=True)
     ratios: dict[str, list[float]] = {}
+    # against GTSAM's default LM on every file, also where it gives up (intel):
+    # its time to give up, the most demanding reading of "time over GTSAM's"
+    default_ratios: dict[str, list[tuple[str, float]]] = {}
     for f in files:
         lines, results = bench_file(f, solvers, args.timeout)
         print("\n".join(lines), flush=True)
         out += lines
         ref = results.get(reference(results), {})
         ref_wall, ref_cost = ref.get("wall", math.nan), ref.get("cost", math.nan)
+        lm_wall = results.get(REFERENCE, {}).get("wall", math.nan)
         for s, r in results.items():
             if s.startswith("liekit") and "cost" in r and math.isfinite(ref_wall):
                 at_cost = r["cost"] <= ref_cost * (1 + COST_RTOL)
                 ratios.setdefault(s, []).append((f.name, r["wall"] / ref_wall, at_cost))
+            if s.startswith("liekit") and "wall" in r and math.isfinite(lm_wall):
+                default_ratios.setdefault(s, []).append((f.name, r["wall"] / lm_wall))
     tail = ["### liekit's time over GTSAM's (reference as in each table)", ""]
     for s in [s for s in solvers if s.startswith("liekit")]:
         rs = ratios.get(s, [])
@@ -769,6 +784,15 @@ def main(argv: list[str] | None = None) -> list[str]:
             f"- {s}: ratios "
             + ", ".join(f"{n} {r:.2f}{'' if ok else ' (cost above GTSAM)'}" for n, r, ok in rs)
         )
+        dr = [(n, r) for n, r in default_ratios.get(s, []) if n in DATASETS]
+        if dr:
+            gm = math.exp(sum(math.log(r) for _, r in dr) / len(dr))
+            tail.append(
+                f"- {s}, the benchmarks against {REFERENCE} on every file (intel: its time to "
+                f"give up): geometric mean {gm:.3f}, max {max(r for _, r in dr):.2f} ("
+                + ", ".join(f"{n} {r:.2f}" for n, r in dr)
+                + ")"
+            )
     tail += ["", f"After: {load_average()}"]
     print("\n".join(tail), flush=True)
     return out + tail
