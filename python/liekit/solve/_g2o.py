@@ -221,13 +221,19 @@ def write_g2o(path: str | os.PathLike[str], graph: PoseGraph, x: LieGroup | None
     ------
     ValueError
         If the group is not SE2 or SE3, the graph has priors (g2o's pose-graph
-        format has no prior lines), or ``x`` has the wrong length or group.
+        format has no prior lines), vector variables or custom factors (nothing
+        is dropped silently), or ``x`` has the wrong length or group.
     """
     group = graph.group
     if group not in _TAGS:
         raise ValueError(f"g2o files hold SE2 or SE3 graphs, got {group.__name__}")
     if graph.num_priors:
         raise ValueError("g2o pose-graph files have no prior lines: the graph has priors")
+    if graph.num_vectors or graph.num_factor_sets:
+        raise ValueError(
+            "g2o pose-graph files hold poses and between factors only: the graph has "
+            f"{graph.num_vectors} vector variables and {graph.num_factor_sets} custom factor sets"
+        )
     vtag, etag = _TAGS[group]
     ids = graph._ids
     if x is None:
