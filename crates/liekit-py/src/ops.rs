@@ -146,24 +146,16 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     finite_b: Option<&str>,
     f: impl Fn(&A, &B) -> O + Send + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    type Never<A, B, O> = (fn(&A) -> A, fn(&A, &B) -> O);
-    bin_prepared::<T, A, B, O, A, W>(
-        py,
-        xa,
-        yb,
-        out_tail,
-        out,
-        finite_b,
-        f,
-        None::<Never<A, B, O>>,
-    )
+    type Never<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
+    bin_prepared::<T, A, B, O, A, W>(py, xa, yb, out_tail, out, finite_b, f, None::<Never<A, T>>)
 }
 
 /// [`bin`], with a second form of `f` for one `x` against many `y`:
-/// `one = (prepare, g)` computes `prepare(x)` once and then `g(&prepared, y)`
-/// per `y`, which must give the bits of `f(x, y)` (an element's rotation
-/// matrix once, then one matrix-vector product per point). Used when `x`
-/// holds a single element and the result more than one.
+/// `one = (prepare, g)` computes `prepare(x)` once and then
+/// `g(&prepared, ys, outs)` over ranges of the `y`s, which must give the bits
+/// of `f(x, y)` for each (an element's rotation matrix once, then a
+/// vectorized matrix-vector product over the points). Used when `x` holds a
+/// single element and the result more than one.
 #[allow(clippy::too_many_arguments)]
 fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
     py: Python<'py>,
@@ -173,7 +165,7 @@ fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, c
     out: Option<&Bound<'py, PyAny>>,
     finite_b: Option<&str>,
     f: impl Fn(&A, &B) -> O + Send + Sync,
-    one: Option<(impl Fn(&A) -> P, impl Fn(&P, &B) -> O + Sync)>,
+    one: Option<(impl Fn(&A) -> P, impl Fn(&P, &[T], &mut [T]) + Sync)>,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let x = Input::<T>::new(x, xname, ta)?;
     let y = Input::<T>::new(y, yname, tb)?;
@@ -190,7 +182,7 @@ fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, c
         if x.len() == 1 && n > 1 {
             let pa = prepare(A::from_slice(a));
             run(py, n, || {
-                batch::map_arrays::<T, B, O, W>(b, o, |v| g(&pa, v))
+                batch::map_blocks::<T, W>(b, B::LEN, o, O::LEN, |i, oc| g(&pa, i, oc))
             });
             return Ok(out);
         }
@@ -1024,8 +1016,14 @@ where
         None,
         // (inlining left to the compiler: forcing it measured no faster)
         |q, v| el::<G>(q).act(v),
-        // one element on many points: its rotation matrix once (the same bits)
-        Some((|q: &G::Params| el::<G>(q).act_prepare(), G::act_prepared)),
+        // one element on many points: its rotation matrix once, then the
+        // vectorized product over the points (the same bits)
+        Some((
+            |q: &G::Params| el::<G>(q).act_prepare(),
+            |pr: &G::ActPrepared, i: &[G::Scalar], o: &mut [G::Scalar]| {
+                G::act_prepared_many(pr, None, i, o)
+            },
+        )),
     )
     .map(|a| a.into_any())
 }

@@ -596,6 +596,26 @@ pub fn map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
     );
 }
 
+/// `f(inputs, outputs)` over contiguous ranges of elements (`la` input and
+/// `lo` output scalars each), in parallel tasks for large batches: for
+/// kernels that process a range at once (e.g. [`crate::simd::mat3_apply`]).
+#[inline(always)]
+pub fn map_blocks<T: Real, const W: bool>(
+    inp: &[T],
+    la: usize,
+    out: &mut [T],
+    lo: usize,
+    f: impl Fn(&[T], &mut [T]) + Sync,
+) {
+    assert_eq!(inp.len() / la, out.len() / lo);
+    for_ranges::<T, W>(
+        out,
+        lo,
+        #[inline(always)]
+        |start, o| f(&inp[start * la..start * la + o.len() / lo * la], o),
+    );
+}
+
 /// Like [`map`], with a flag per element: `f` returns the element's output and
 /// its flag, written to `flags[i]` (`flags` holds one entry per element).
 /// `cost`: the element's cost relative to a cheap kernel's (see [`task_len_cost`]).

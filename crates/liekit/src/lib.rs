@@ -28,6 +28,7 @@
 //! | [`mean`] | chordal and geodesic means |
 //! | [`align`] | Wahba/Kabsch and Umeyama alignment |
 //! | [`text`] | numeric text tables (trajectory files) parsed into `f64` rows, naming the first bad line |
+//! | [`simd`] | hand-vectorized batch kernels (AVX2, run-time choice) with the scalar code's bits |
 //! | [`g2o`] | g2o pose-graph files scanned in one pass: lines grouped by tag, ids and numbers parsed, bad lines named |
 //!
 //! The Python bindings (`crates/liekit-py`) bind each operation once for
@@ -60,6 +61,7 @@ pub mod se;
 pub mod se2;
 pub mod se3;
 pub mod series;
+pub mod simd;
 pub mod so2;
 pub mod so3;
 pub mod text;

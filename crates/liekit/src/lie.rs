@@ -115,6 +115,28 @@ pub trait LieGroup: Copy + Sized {
     fn act_prepare(&self) -> Self::ActPrepared;
     /// The action from [`act_prepare`](LieGroup::act_prepare)'s result.
     fn act_prepared(prep: &Self::ActPrepared, p: &Self::Point) -> Self::Point;
+    /// [`act_prepared`](LieGroup::act_prepared) on many points stored one
+    /// after the other (`p.len() = out.len() = POINT_DIM · n`), each followed
+    /// by `+ shift` when given: the same bits point by point. SO(3) and SE(3)
+    /// run a vectorized kernel ([`crate::simd::mat3_apply`]); the default is
+    /// the loop.
+    fn act_prepared_many(
+        prep: &Self::ActPrepared,
+        shift: Option<&Self::Point>,
+        p: &[Self::Scalar],
+        out: &mut [Self::Scalar],
+    ) {
+        let d = Self::POINT_DIM;
+        for (x, o) in p.chunks_exact(d).zip(out.chunks_exact_mut(d)) {
+            let mut y = Self::act_prepared(prep, Self::Point::from_slice(x));
+            if let Some(s) = shift {
+                for (a, b) in y.as_mut().iter_mut().zip(s.as_ref()) {
+                    *a += *b;
+                }
+            }
+            o.copy_from_slice(y.as_ref());
+        }
+    }
 
     /// The stored parameters.
     fn params(&self) -> Self::Params;

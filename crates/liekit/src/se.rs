@@ -342,6 +342,29 @@ impl<R: SeRotation> LieGroup for Se<R> {
     fn act_prepared((r, t): &Self::ActPrepared, p: &R::Point) -> R::Point {
         add(&R::act_prepared(r, p), t, R::Scalar::ONE)
     }
+    /// The rotation's kernel with the translation as its shift (`R p + t`,
+    /// the bits of [`act_prepared`](LieGroup::act_prepared)).
+    fn act_prepared_many(
+        (r, t): &Self::ActPrepared,
+        shift: Option<&R::Point>,
+        p: &[R::Scalar],
+        out: &mut [R::Scalar],
+    ) {
+        match shift {
+            None => R::act_prepared_many(r, Some(t), p, out),
+            Some(s) => {
+                R::act_prepared_many(r, Some(t), p, out);
+                for (o, v) in out
+                    .chunks_exact_mut(R::POINT_DIM)
+                    .zip(core::iter::repeat(s))
+                {
+                    for (a, b) in o.iter_mut().zip(v.as_ref()) {
+                        *a += *b;
+                    }
+                }
+            }
+        }
+    }
     /// `X⁻¹ Y = (R_Xᵀ R_Y, R_Xᵀ (t_Y − t_X))`: the translations are subtracted
     /// first (one rounding, relative to the difference) and rotated once,
     /// instead of `inverse` then `compose` (two rotations whose errors, of the

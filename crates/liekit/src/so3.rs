@@ -419,6 +419,18 @@ impl<T: Real> LieGroup for So3<T> {
     fn act_prepared((q, m): &Self::ActPrepared, p: &[T; 3]) -> [T; 3] {
         quat::rotate_with(q, m, p)
     }
+    /// Four points a step (AVX2, float64): [`crate::simd::mat3_apply`], with
+    /// `rotate_with`'s rescaled product where a product is not finite.
+    fn act_prepared_many(prep: &Self::ActPrepared, shift: Option<&[T; 3]>, p: &[T], out: &mut [T]) {
+        let slow = |x: &[T; 3]| {
+            let y = Self::act_prepared(prep, x);
+            match shift {
+                Some(s) => [y[0] + s[0], y[1] + s[1], y[2] + s[2]],
+                None => y,
+            }
+        };
+        crate::simd::mat3_apply(&prep.1, shift, p, out, &slow)
+    }
     #[inline(always)]
     fn params(&self) -> [T; 4] {
         self.q

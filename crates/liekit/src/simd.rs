@@ -1,0 +1,206 @@
+//! Hand-vectorized batch kernels: AVX2 on x86-64, chosen at run time, with
+//! the bits of the scalar code.
+//!
+//! Every kernel here computes exactly what its scalar form computes, in the
+//! same order of operations (IEEE `+` and `×` lane by lane, no fused
+//! multiply-add), so the results are bit-identical on every CPU; only the
+//! layout work (loading interleaved points into one register per coordinate)
+//! is new. Tested against the scalar form bit for bit (`tests` below and
+//! `tests/test_act_many.py`).
+
+use crate::real::Real;
+
+/// `out[k] = M p_k (+ t)` for points `p` stored interleaved (`[x0, y0, z0, x1,
+/// …]`, `p.len() = out.len() = 3n`), each entry the left-to-right sum
+/// `(m_r0 x + m_r1 y) + m_r2 z`, then `+ t_r`: the bits of
+/// [`crate::quat::mat_vec`] followed by the translation. A point whose
+/// product is not finite (an overflow, a NaN or ∞ input) is computed by
+/// `slow` instead (the scalar path's rescaled product), as the scalar path
+/// does.
+///
+/// float64 on x86-64 with AVX2: four points a step (three loads, the
+/// transposition into `x`, `y`, `z` registers, the products, and back);
+/// otherwise, and for the last `n mod 4` points, the scalar loop.
+pub fn mat3_apply<T: Real>(
+    m: &[[T; 3]; 3],
+    t: Option<&[T; 3]>,
+    p: &[T],
+    out: &mut [T],
+    slow: &(dyn Fn(&[T; 3]) -> [T; 3] + Sync),
+) {
+    assert_eq!(p.len(), out.len());
+    assert_eq!(p.len() % 3, 0);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some((pf, of, mf, tf)) = as_f64(m, t, p, out) {
+            if std::is_x86_feature_detected!("avx2") {
+                let slow_f64 = |q: &[f64; 3]| -> [f64; 3] {
+                    let qt: [T; 3] = q.map(T::from_f64);
+                    slow(&qt).map(|v| v.to_f64())
+                };
+                // SAFETY: AVX2 is available (checked above).
+                let done = unsafe { mat3_apply_avx2(mf, tf, pf, of, &slow_f64) };
+                return mat3_apply_scalar(m, t, &p[done * 3..], &mut out[done * 3..], slow);
+            }
+        }
+    }
+    mat3_apply_scalar(m, t, p, out, slow)
+}
+
+/// The scalar form of [`mat3_apply`].
+#[inline(always)]
+fn mat3_apply_scalar<T: Real>(
+    m: &[[T; 3]; 3],
+    t: Option<&[T; 3]>,
+    p: &[T],
+    out: &mut [T],
+    slow: &(dyn Fn(&[T; 3]) -> [T; 3] + Sync),
+) {
+    for (x, o) in p.chunks_exact(3).zip(out.chunks_exact_mut(3)) {
+        let x: &[T; 3] = x.try_into().unwrap();
+        let mut y = crate::quat::mat_vec(m, x);
+        if y[0].is_finite() && y[1].is_finite() && y[2].is_finite() {
+            if let Some(t) = t {
+                y = [y[0] + t[0], y[1] + t[1], y[2] + t[2]];
+            }
+        } else {
+            y = slow(x);
+        }
+        o.copy_from_slice(&y);
+    }
+}
+
+/// The arguments as float64 when `T` is `f64`.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::type_complexity)]
+fn as_f64<'a, T: Real>(
+    m: &[[T; 3]; 3],
+    t: Option<&[T; 3]>,
+    p: &'a [T],
+    out: &'a mut [T],
+) -> Option<(&'a [f64], &'a mut [f64], [[f64; 3]; 3], Option<[f64; 3]>)> {
+    if core::any::TypeId::of::<T>() != core::any::TypeId::of::<f64>() {
+        return None;
+    }
+    // SAFETY: T is f64 (same size, alignment and representation).
+    let (pf, of) = unsafe {
+        (
+            core::slice::from_raw_parts(p.as_ptr() as *const f64, p.len()),
+            core::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut f64, out.len()),
+        )
+    };
+    let mf = m.map(|r| r.map(|v| v.to_f64()));
+    let tf = t.map(|t| t.map(|v| v.to_f64()));
+    Some((pf, of, mf, tf))
+}
+
+/// Four points a step; returns how many points it did (a multiple of 4).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn mat3_apply_avx2(
+    m: [[f64; 3]; 3],
+    t: Option<[f64; 3]>,
+    p: &[f64],
+    out: &mut [f64],
+    slow: &dyn Fn(&[f64; 3]) -> [f64; 3],
+) -> usize {
+    use core::arch::x86_64::*;
+    let n4 = p.len() / 12;
+    let mm: [[__m256d; 3]; 3] = m.map(|r| r.map(|v| _mm256_set1_pd(v)));
+    let tt: Option<[__m256d; 3]> = t.map(|t| t.map(|v| _mm256_set1_pd(v)));
+    let zero = _mm256_setzero_pd();
+    for k in 0..n4 {
+        let src = p.as_ptr().add(12 * k);
+        // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
+        let a = _mm256_loadu_pd(src);
+        let b = _mm256_loadu_pd(src.add(4));
+        let c = _mm256_loadu_pd(src.add(8));
+        let pp = _mm256_permute2f128_pd(a, b, 0x30); // [x0 y0 | x2 y2]
+        let qq = _mm256_permute2f128_pd(a, c, 0x21); // [z0 x1 | z2 x3]
+        let rr = _mm256_permute2f128_pd(b, c, 0x30); // [y1 z1 | y3 z3]
+        let x = _mm256_shuffle_pd(pp, qq, 0b1010);
+        let y = _mm256_shuffle_pd(pp, rr, 0b0101);
+        let z = _mm256_shuffle_pd(qq, rr, 0b1010);
+        let row = |r: usize| {
+            _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(mm[r][0], x), _mm256_mul_pd(mm[r][1], y)),
+                _mm256_mul_pd(mm[r][2], z),
+            )
+        };
+        let (mut ox, mut oy, mut oz) = (row(0), row(1), row(2));
+        // finite ⇔ v − v = 0 (NaN for ±∞ and NaN)
+        let fin = |v: __m256d| _mm256_cmp_pd(_mm256_sub_pd(v, v), zero, _CMP_EQ_OQ);
+        let ok = _mm256_and_pd(_mm256_and_pd(fin(ox), fin(oy)), fin(oz));
+        let dst = out.as_mut_ptr().add(12 * k);
+        if _mm256_movemask_pd(ok) != 0xF {
+            for j in 0..4 {
+                let i = 4 * k + j;
+                let q: [f64; 3] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
+                let yv = crate::quat::mat_vec(&m, &q);
+                let r = if yv.iter().all(|v| v.is_finite()) {
+                    match t {
+                        Some(t) => [yv[0] + t[0], yv[1] + t[1], yv[2] + t[2]],
+                        None => yv,
+                    }
+                } else {
+                    slow(&q)
+                };
+                out[3 * i..3 * i + 3].copy_from_slice(&r);
+            }
+            continue;
+        }
+        if let Some(tt) = tt {
+            ox = _mm256_add_pd(ox, tt[0]);
+            oy = _mm256_add_pd(oy, tt[1]);
+            oz = _mm256_add_pd(oz, tt[2]);
+        }
+        let p2 = _mm256_shuffle_pd(ox, oy, 0b0000); // [x0 y0 | x2 y2]
+        let q2 = _mm256_shuffle_pd(oz, ox, 0b1010); // [z0 x1 | z2 x3]
+        let r2 = _mm256_shuffle_pd(oy, oz, 0b1111); // [y1 z1 | y3 z3]
+        _mm256_storeu_pd(dst, _mm256_permute2f128_pd(p2, q2, 0x20));
+        _mm256_storeu_pd(dst.add(4), _mm256_permute2f128_pd(r2, p2, 0x30));
+        _mm256_storeu_pd(dst.add(8), _mm256_permute2f128_pd(q2, r2, 0x31));
+    }
+    4 * n4
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(s: &mut u64) -> f64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The vectorized path gives the scalar path's bits, for every remainder,
+    /// with and without a translation, and with non-finite products in a block.
+    #[test]
+    fn mat3_apply_matches_scalar_bits() {
+        let mut s = 3u64;
+        let m: [[f64; 3]; 3] = core::array::from_fn(|_| core::array::from_fn(|_| lcg(&mut s)));
+        let t = [lcg(&mut s), 1e3 * lcg(&mut s), -0.5];
+        let slow = |q: &[f64; 3]| [q[0] * 0.5, f64::NAN, q[2]];
+        for n in [0usize, 1, 3, 4, 5, 8, 13, 64, 1001] {
+            let mut p: Vec<f64> = (0..3 * n).map(|_| 1e2 * lcg(&mut s)).collect();
+            if n > 6 {
+                p[7] = 1e308; // an overflowing product in the second block
+                p[11] = f64::INFINITY;
+            }
+            for tr in [None, Some(&t)] {
+                let mut fast = vec![0.0; 3 * n];
+                let mut want = vec![0.0; 3 * n];
+                mat3_apply(&m, tr, &p, &mut fast, &slow);
+                mat3_apply_scalar(&m, tr, &p, &mut want, &slow);
+                for (a, b) in fast.iter().zip(&want) {
+                    assert!(
+                        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                        "{n}: {a} {b}"
+                    );
+                }
+            }
+        }
+    }
+}
