@@ -39,7 +39,7 @@ static const double X_MINUS_SIN[14] = {
 #define ATAN2 atan2
 #define FABS fabs
 #define EPS4 1.220703125e-4
-#include __FILE__
+#include "floors.c" /* this file again, for T */
 #undef FLOOR_T
 #undef SFX
 #undef SIN
@@ -57,7 +57,7 @@ static const double X_MINUS_SIN[14] = {
 #define ATAN2 atan2f
 #define FABS fabsf
 #define EPS4 1.8581364e-2
-#include __FILE__
+#include "floors.c" /* this file again, for T */
 
 #else /* ---------------------------------------------- the kernels, for T */
 

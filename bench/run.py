@@ -208,8 +208,12 @@ def make_cases(n: int, dt):
     return cases
 
 
-def _group_cases(n: int, dt):
-    """The group operations' rows of :func:`make_cases`."""
+def group_inputs(n: int, dt) -> dict:
+    """The inputs of the group operations' rows of :func:`make_cases` (the same
+    arrays and objects its callables use), by name: ``v`` rotation vectors,
+    ``q``, ``q2`` unit quaternions, ``p`` points, ``e`` Euler angles, ``tau``
+    SE3 tangents, ``a``, ``b``, ``a1`` rotations, ``m`` matrices of ``a``,
+    ``ta``, ``tb`` rigid transforms."""
     rng = np.random.default_rng(0)
     shape = () if n == 1 else (n,)
     v = (rng.normal(size=shape + (3,)) * 0.8).astype(dt)
@@ -224,6 +228,14 @@ def _group_cases(n: int, dt):
     a1 = SO3.from_quat(q.reshape(-1, 4)[0])
     m = a.as_matrix()
     ta, tb = SE3.exp(tau), SE3.exp(tau[..., ::-1].copy())
+    return dict(v=v, q=q, q2=q2, p=p, e=e, tau=tau, a=a, b=b, a1=a1, m=m, ta=ta, tb=tb)
+
+
+def _group_cases(n: int, dt):
+    """The group operations' rows of :func:`make_cases`."""
+    g = group_inputs(n, dt)
+    v, q, q2, p, e, tau = g["v"], g["q"], g["q2"], g["p"], g["e"], g["tau"]
+    a, b, a1, m, ta, tb = g["a"], g["b"], g["a1"], g["m"], g["ta"], g["tb"]
     cases = {
         "SO3 exp": {"liekit": lambda: SO3.exp(v)},
         "SO3 log": {"liekit": lambda: a.log()},
