@@ -18,9 +18,10 @@ use crate::real::Real;
 /// `slow` instead (the scalar path's rescaled product), as the scalar path
 /// does.
 ///
-/// float64 on x86-64 with AVX2: four points a step (three loads, the
-/// transposition into `x`, `y`, `z` registers, the products, and back);
-/// otherwise, and for the last `n mod 4` points, the scalar loop.
+/// float64 on x86-64 with AVX2, and float32 on x86-64 (SSE): four points a
+/// step (three loads, the transposition into `x`, `y`, `z` registers, the
+/// products, and back); otherwise, and for the last `n mod 4` points, the
+/// scalar loop.
 pub fn mat3_apply<T: Real>(
     m: &[[T; 3]; 3],
     t: Option<&[T; 3]>,
@@ -43,8 +44,112 @@ pub fn mat3_apply<T: Real>(
                 return mat3_apply_scalar(m, t, &p[done * 3..], &mut out[done * 3..], slow);
             }
         }
+        if core::any::TypeId::of::<T>() == core::any::TypeId::of::<f32>() {
+            // SAFETY: T is f32 (same size, alignment and representation).
+            let (pf, of) = unsafe {
+                (
+                    core::slice::from_raw_parts(p.as_ptr() as *const f32, p.len()),
+                    core::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut f32, out.len()),
+                )
+            };
+            let mf = m.map(|r| r.map(|v| v.to_f64() as f32));
+            let tf = t.map(|t| t.map(|v| v.to_f64() as f32));
+            let slow_f32 = |q: &[f32; 3]| -> [f32; 3] {
+                let qt: [T; 3] = q.map(|v| T::from_f64(v as f64));
+                slow(&qt).map(|v| v.to_f64() as f32)
+            };
+            // SSE is part of x86-64: no run-time check
+            let done = mat3_apply_sse_f32(mf, tf, pf, of, &slow_f32);
+            return mat3_apply_scalar(m, t, &p[done * 3..], &mut out[done * 3..], slow);
+        }
     }
     mat3_apply_scalar(m, t, p, out, slow)
+}
+
+/// Four float32 points a step with SSE (4 lanes): the same transposition as
+/// [`mat3_apply_avx2`] done with `shufps`; returns how many points it did.
+#[cfg(target_arch = "x86_64")]
+fn mat3_apply_sse_f32(
+    m: [[f32; 3]; 3],
+    t: Option<[f32; 3]>,
+    p: &[f32],
+    out: &mut [f32],
+    slow: &dyn Fn(&[f32; 3]) -> [f32; 3],
+) -> usize {
+    use core::arch::x86_64::*;
+    // _MM_SHUFFLE(d, c, b, a): lanes [a, b] of the first operand, [c, d] of the second
+    const fn sh(a: i32, b: i32, c: i32, d: i32) -> i32 {
+        (d << 6) | (c << 4) | (b << 2) | a
+    }
+    let n4 = p.len() / 12;
+    // SAFETY: SSE is always available on x86-64; the loads and stores stay
+    // within the first 12·n4 entries of `p` and `out`.
+    unsafe {
+        let mm: [[__m128; 3]; 3] = m.map(|r| r.map(|v| _mm_set1_ps(v)));
+        let tt: Option<[__m128; 3]> = t.map(|t| t.map(|v| _mm_set1_ps(v)));
+        let zero = _mm_setzero_ps();
+        for k in 0..n4 {
+            let src = p.as_ptr().add(12 * k);
+            // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
+            let a = _mm_loadu_ps(src);
+            let b = _mm_loadu_ps(src.add(4));
+            let c = _mm_loadu_ps(src.add(8));
+            let x1 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(a, a); // [x0 · x1 ·]
+            let x2 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(b, c); // [x2 · x3 ·]
+            let x = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(x1, x2);
+            let y1 = _mm_shuffle_ps::<{ sh(1, 1, 0, 0) }>(a, b); // [y0 · y1 ·]
+            let y2 = _mm_shuffle_ps::<{ sh(3, 3, 2, 2) }>(b, c); // [y2 · y3 ·]
+            let y = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(y1, y2);
+            let z1 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(a, b); // [z0 · z1 ·]
+            let z2 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(c, c); // [z2 · z3 ·]
+            let z = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(z1, z2);
+            let row = |r: usize| {
+                _mm_add_ps(
+                    _mm_add_ps(_mm_mul_ps(mm[r][0], x), _mm_mul_ps(mm[r][1], y)),
+                    _mm_mul_ps(mm[r][2], z),
+                )
+            };
+            let (mut ox, mut oy, mut oz) = (row(0), row(1), row(2));
+            let fin = |v: __m128| _mm_cmpeq_ps(_mm_sub_ps(v, v), zero);
+            let ok = _mm_and_ps(_mm_and_ps(fin(ox), fin(oy)), fin(oz));
+            if _mm_movemask_ps(ok) != 0xF {
+                for j in 0..4 {
+                    let i = 4 * k + j;
+                    let q: [f32; 3] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
+                    let yv = crate::quat::mat_vec(&m, &q);
+                    let r = if yv.iter().all(|v| v.is_finite()) {
+                        match t {
+                            Some(t) => [yv[0] + t[0], yv[1] + t[1], yv[2] + t[2]],
+                            None => yv,
+                        }
+                    } else {
+                        slow(&q)
+                    };
+                    out[3 * i..3 * i + 3].copy_from_slice(&r);
+                }
+                continue;
+            }
+            if let Some(tt) = tt {
+                ox = _mm_add_ps(ox, tt[0]);
+                oy = _mm_add_ps(oy, tt[1]);
+                oz = _mm_add_ps(oz, tt[2]);
+            }
+            let lo = _mm_unpacklo_ps(ox, oy); // [x0 y0 x1 y1]
+            let hi = _mm_unpackhi_ps(ox, oy); // [x2 y2 x3 y3]
+            let zx = _mm_shuffle_ps::<{ sh(0, 0, 1, 1) }>(oz, ox); // [z0 · x1 ·]
+            let a2 = _mm_shuffle_ps::<{ sh(0, 1, 0, 2) }>(lo, zx);
+            let yz = _mm_shuffle_ps::<{ sh(1, 1, 1, 1) }>(oy, oz); // [y1 · z1 ·]
+            let b2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 1) }>(yz, hi);
+            let zx3 = _mm_shuffle_ps::<{ sh(2, 2, 3, 3) }>(oz, ox); // [z2 · x3 ·]
+            let yz3 = _mm_shuffle_ps::<{ sh(3, 3, 3, 3) }>(oy, oz); // [y3 · z3 ·]
+            let c2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(zx3, yz3);
+            let dst = out.as_mut_ptr().add(12 * k);
+            _mm_storeu_ps(dst, a2);
+            _mm_storeu_ps(dst.add(4), b2);
+            _mm_storeu_ps(dst.add(8), c2);
+        }
+    }
+    4 * n4
 }
 
 /// The scalar form of [`mat3_apply`].
@@ -173,6 +278,35 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// float32 likewise.
+    #[test]
+    fn mat3_apply_f32_matches_scalar_bits() {
+        let mut s = 9u64;
+        let m: [[f32; 3]; 3] =
+            core::array::from_fn(|_| core::array::from_fn(|_| lcg(&mut s) as f32));
+        let t = [lcg(&mut s) as f32, 1e3, -0.5];
+        let slow = |q: &[f32; 3]| [q[0] * 0.5, f32::NAN, q[2]];
+        for n in [0usize, 1, 3, 4, 5, 8, 13, 64, 1001] {
+            let mut p: Vec<f32> = (0..3 * n).map(|_| 1e2 * lcg(&mut s) as f32).collect();
+            if n > 6 {
+                p[7] = 3e38;
+                p[11] = f32::INFINITY;
+            }
+            for tr in [None, Some(&t)] {
+                let mut fast = vec![0.0f32; 3 * n];
+                let mut want = vec![0.0f32; 3 * n];
+                mat3_apply(&m, tr, &p, &mut fast, &slow);
+                mat3_apply_scalar(&m, tr, &p, &mut want, &slow);
+                for (a, b) in fast.iter().zip(&want) {
+                    assert!(
+                        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                        "{n}"
+                    );
+                }
+            }
+        }
     }
 
     /// The vectorized path gives the scalar path's bits, for every remainder,
