@@ -322,6 +322,42 @@ def test_bad_custom_factors_are_named_errors():
     h.add_variables(SE2.identity(3))
     h.add_factor(nan_jacobian, [[0, 1, 2]], dim=1)
     with pytest.raises(
-        ValueError, match=r"custom factor 0: its Jacobian entry \(0, 0\) is not finite"
+        ValueError,
+        match=r"custom factor set 0, factor 0: its Jacobian entry \(0, 0\) is not finite",
     ):
         h.solve()
+
+
+def test_an_empty_set_with_a_vector_slot_is_not_called_and_costs_nothing():
+    """A set added before anything is observed (n = 0) neither calls its function
+    nor changes the cost or the solution (found in review: the function got
+    (0, 0) arrays and a normal observation function failed)."""
+    rng = np.random.default_rng(13)
+    _, i, j, z, x0 = circle(SE2, 10, rng, 0.01)
+    g = PoseGraph(SE2)
+    g.add_variables(x0)
+    g.add_between(i, j, z, np.eye(3))
+    g.fix([0])
+    g.add_vectors(np.zeros((2, 2)))
+    g.fix_vectors([0, 1])
+    base = g.solve()
+    calls = []
+
+    def observe_none(X, lm):
+        calls.append(1)
+        return observe_factor(np.zeros((0, 2)))(X, lm)
+
+    g.add_factor(observe_none, [[]], [[]], dim=2)
+    assert g.cost() == pytest.approx(PoseGraph.cost(g), rel=0)
+    r = g.solve()
+    assert calls == []
+    assert r.final_cost == pytest.approx(base.final_cost, rel=1e-12)
+
+
+def test_jacobians_none_in_solve_is_a_clear_error():
+    g = PoseGraph(SE2)
+    g.add_variables(SE2.identity(2))
+    g.add_factor(lambda X: (np.ones((1, 1)), None), [[0]], dim=1)
+    assert g.cost() == 1.0  # the cost needs no Jacobians
+    with pytest.raises(TypeError, match=r"got \(residuals, None\)"):
+        g.solve()

@@ -512,6 +512,40 @@ fn jacobian_coefficients<'py>(
     }).map(|a| a.into_any()))
 }
 
+/// `atan2(y, x)` by the vectorized kernel the Euler angles use
+/// (`liekit::simd::atan2x4`), four lanes at a time, for `y`, `x` float64
+/// `(n,)` with `n` a multiple of 4; `None` where the CPU lacks AVX2 and FMA
+/// (exposed so the test suite can check it against a high-precision reference).
+#[pyfunction]
+fn simd_atan2<'py>(
+    py: Python<'py>,
+    y: numpy::PyReadonlyArray1<'py, f64>,
+    x: numpy::PyReadonlyArray1<'py, f64>,
+) -> PyResult<Option<Bound<'py, numpy::PyArray1<f64>>>> {
+    let (y, x) = (y.as_slice()?, x.as_slice()?);
+    if y.len() != x.len() || y.len() % 4 != 0 {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "y and x must have the same length, a multiple of 4",
+        ));
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            let mut out = Vec::with_capacity(y.len());
+            for (yc, xc) in y.chunks_exact(4).zip(x.chunks_exact(4)) {
+                // SAFETY: the CPU supports AVX2 and FMA (checked above).
+                let r = unsafe {
+                    liekit::simd::atan2x4(yc.try_into().unwrap(), xc.try_into().unwrap())
+                };
+                out.extend_from_slice(&r);
+            }
+            return Ok(Some(numpy::PyArray1::from_vec(py, out)));
+        }
+    }
+    let _ = py;
+    Ok(None)
+}
+
 /// Sets the number of threads large batches use (1 = single-threaded).
 #[pyfunction]
 fn set_num_threads(n: usize) {
@@ -559,6 +593,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GROUPS", groups)?;
     m.add("OPERATIONS", ops::OPERATIONS.to_vec())?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(simd_atan2, m)?)?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(get_num_threads, m)?)?;
     m.add("PAR_MIN", batch::PAR_MIN)?;

@@ -488,9 +488,10 @@ where
             mat_vec(a.as_ref(), e.as_ref(), d, g.as_mut());
             add_b(&mut b, fi, g.as_ref());
         }
-        for (set, cols) in custom.iter_mut().zip(&slot_cols) {
+        for (si, (set, cols)) in custom.iter_mut().zip(&slot_cols).enumerate() {
             linearize_custom(
                 set,
+                si,
                 cols,
                 &s,
                 &free,
@@ -693,6 +694,7 @@ where
 #[allow(clippy::too_many_arguments)]
 fn linearize_custom<G: LieGroup<Scalar = f64>>(
     set: &mut CustomFactors<'_, G>,
+    si: usize,
     cols: &[usize],
     s: &State<G>,
     free: &[usize],
@@ -717,7 +719,7 @@ fn linearize_custom<G: LieGroup<Scalar = f64>>(
         let j = &jac[k * r * tot..(k + 1) * r * tot];
         if let Some(q) = j.iter().position(|v| !v.is_finite()) {
             return Err(SolveError(format!(
-                "custom factor {k}: its Jacobian entry ({}, {}) is not finite",
+                "custom factor set {si}, factor {k}: its Jacobian entry ({}, {}) is not finite",
                 q / tot,
                 q % tot
             )));
@@ -929,6 +931,17 @@ fn validate_custom<G>(
                 "custom factor set {si}, factor {}: information is not finite",
                 q / (set.dim * set.dim)
             )));
+        }
+        // H takes Ω's upper triangle and the cost all of it: Ω must be symmetric
+        let r = set.dim;
+        for (f, om) in set.info.chunks_exact(r * r).enumerate() {
+            let scale = om.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let asym = (0..r * r).any(|q| (om[q] - om[(q % r) * r + q / r]).abs() > 1e-9 * scale);
+            if asym {
+                return Err(SolveError(format!(
+                    "custom factor set {si}, factor {f}: information is not symmetric"
+                )));
+            }
         }
         let mut cols = vec![0usize];
         for sl in 0..set.arity {

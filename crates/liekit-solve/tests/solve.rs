@@ -525,6 +525,10 @@ fn custom_and_vector_errors() {
     assert!(run(&none, &mut [mk(vec![0, 99], 2)]).contains("variable 99 is out of range"));
     assert!(run(&none, &mut [mk(vec![0, 1, 2], 2)]).contains("3 variable indices for arity 2"));
     assert_eq!(run(&none, &mut [mk(vec![0, 1], 2)]), "boom");
+    let mut asym = mk(vec![0, 1], 2);
+    asym.dim = 2;
+    asym.info = vec![1.0, 0.5, 0.0, 1.0];
+    assert!(run(&none, &mut [asym]).contains("factor 0: information is not symmetric"));
     let v = Vectors {
         dims: vec![2],
         x0: vec![0.0, f64::NAN],

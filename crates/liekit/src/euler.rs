@@ -396,9 +396,43 @@ fn hypot_dd<const F: bool>(a: Dd, b: Dd) -> Dd {
 /// `atan2(y, x)` of double-word arguments: the libm `atan2` of the high parts
 /// plus the first-order correction `(x_hi y_lo − y_hi x_lo)/(x_hi² + y_hi²)`
 /// for the low parts (computed at a power-of-two scale), rounded once.
+///
+/// Three at once: with `V` (x86-64 with AVX2 and FMA), the
+/// `atan2` of the high parts in one vectorized call ([`crate::simd::atan2x4`],
+/// ≤ 0.61 ulp measured against mpmath, where glibc's is correctly rounded);
+/// otherwise libm's, one by one.
 #[inline(always)]
-fn atan2_dd(y: Dd, x: Dd) -> f64 {
-    let t0 = y.hi.atan2(x.hi);
+fn atan2_dd3<const V: bool>(args: [(Dd, Dd); 3]) -> [f64; 3] {
+    let t0: [f64; 3] = if V {
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: `V` is only set by `from_quat_avx2`, compiled for (and
+            // only called on CPUs with) AVX2 and FMA.
+            let r = unsafe {
+                crate::simd::atan2x4(
+                    [args[0].0.hi, args[1].0.hi, args[2].0.hi, 0.0],
+                    [args[0].1.hi, args[1].1.hi, args[2].1.hi, 1.0],
+                )
+            };
+            [r[0], r[1], r[2]]
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            args.map(|(y, x)| y.hi.atan2(x.hi))
+        }
+    } else {
+        args.map(|(y, x)| y.hi.atan2(x.hi))
+    };
+    [
+        atan2_dd_from(t0[0], args[0].0, args[0].1),
+        atan2_dd_from(t0[1], args[1].0, args[1].1),
+        atan2_dd_from(t0[2], args[2].0, args[2].1),
+    ]
+}
+
+/// The corrected `atan2` of double-word arguments given `t0 = atan2(y.hi, x.hi)`.
+#[inline(always)]
+fn atan2_dd_from(t0: f64, y: Dd, x: Dd) -> f64 {
     let m = y.hi.abs().max(x.hi.abs());
     if m > 1e-140 && m < 1e140 {
         return t0 + (x.hi * y.lo - y.hi * x.lo) / (x.hi * x.hi + y.hi * y.hi);
@@ -418,7 +452,7 @@ fn atan2_dd(y: Dd, x: Dd) -> f64 {
 /// otherwise; the results are identical.
 #[cfg(target_arch = "aarch64")]
 fn from_quat_with_tol(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], bool) {
-    from_quat_dd::<true>(seq, q, tol)
+    from_quat_dd::<true, false>(seq, q, tol)
 }
 
 /// See the `aarch64` version.
@@ -427,11 +461,26 @@ fn from_quat_with_tol(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], boo
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("fma") {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                return unsafe { from_quat_avx2(seq, q, tol) };
+            }
             // SAFETY: the CPU supports FMA (checked just above).
             return unsafe { from_quat_fma(seq, q, tol) };
         }
     }
-    from_quat_dd::<false>(seq, q, tol)
+    from_quat_dd::<false, false>(seq, q, tol)
+}
+
+/// [`from_quat_dd`] compiled with AVX2 and FMA, the three `atan2` in one
+/// vectorized call.
+///
+/// # Safety
+/// The CPU must support the `avx2` and `fma` features.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn from_quat_avx2(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], bool) {
+    from_quat_dd::<true, true>(seq, q, tol)
 }
 
 /// [`from_quat_dd`] compiled with FMA enabled.
@@ -441,7 +490,7 @@ fn from_quat_with_tol(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], boo
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma")]
 unsafe fn from_quat_fma(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], bool) {
-    from_quat_dd::<true>(seq, q, tol)
+    from_quat_dd::<true, false>(seq, q, tol)
 }
 
 /// The angles of [`from_quat`] in `f64`.
@@ -456,7 +505,11 @@ unsafe fn from_quat_fma(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], b
 /// subtraction of π/2. That halves the angles' error (worst ~1.7 eps per angle
 /// before, ~0.6 after), and with it the rebuild error of the returned angles.
 #[inline(always)]
-fn from_quat_dd<const F: bool>(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], bool) {
+fn from_quat_dd<const F: bool, const V: bool>(
+    seq: &EulerSeq,
+    q: &Quat<f64>,
+    tol: f64,
+) -> ([f64; 3], bool) {
     // The algorithm is written for extrinsic sequences; an intrinsic sequence is
     // the extrinsic one read backwards, with the angles reversed at the end.
     let (i, j, mut k) = if seq.extrinsic {
@@ -492,10 +545,10 @@ fn from_quat_dd<const F: bool>(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64
     };
     let hcd = hypot_dd::<F>(c, d);
     let hab = hypot_dd::<F>(a, b);
-    let mid = if proper {
-        2.0 * atan2_dd(hcd, hab)
+    let mid_args = if proper {
+        (hcd, hab)
     } else {
-        2.0 * atan2_dd(hcd.sub(hab), hcd.add(hab))
+        (hcd.sub(hab), hcd.add(hab))
     };
     // first and third are the algorithm's outer angles θ₁, θ₃ (first and third of
     // the extrinsic sequence). With θ₊ = atan2(b, a), θ₋ = atan2(d, c):
@@ -504,31 +557,24 @@ fn from_quat_dd<const F: bool>(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64
     // angle directly in [−π, π] (no rounded sum and no ±2π wrap) and keeps
     // θ₁ + θ₃ = 2θ₊ accurate however small hypot(c, d) is, because the
     // product's relative error does not depend on its size (Cauchy–Schwarz
-    // bounds |bc| + |ad| by hab·hcd).
-    let (first, mut third);
-    if hcd.is_zero() {
+    // bounds |bc| + |ad| by hab·hcd). The three atan2 (the middle angle's and
+    // the outer two, or the one outer sum at an exact lock) run together.
+    let unused = (Dd::new(0.0), Dd::new(1.0));
+    let (lock0, lock_pi) = (hcd.is_zero(), hab.is_zero());
+    let (o1, o2) = if lock0 {
         // exact lock, middle angle 0: only θ₁ + θ₃ = 2θ₊ = arg((a + ib)²) is
-        // determined; the zero goes to the angle that ends up last in sequence
-        // order (scipy's convention)
-        let s = atan2_dd(a.mul::<F>(b).scale(2.0), a.sub(b).mul::<F>(a.add(b)));
-        if seq.extrinsic {
-            first = s;
-            third = 0.0;
-        } else {
-            first = 0.0;
-            third = s;
-        }
-    } else if hab.is_zero() {
+        // determined
+        (
+            (a.mul::<F>(b).scale(2.0), a.sub(b).mul::<F>(a.add(b))),
+            unused,
+        )
+    } else if lock_pi {
         // exact lock, middle angle π: only θ₃ − θ₁ = 2θ₋ = arg((c + id)²) is
         // determined
-        let dd = atan2_dd(c.mul::<F>(d).scale(2.0), c.sub(d).mul::<F>(c.add(d)));
-        if seq.extrinsic {
-            first = -dd;
-            third = 0.0;
-        } else {
-            first = 0.0;
-            third = dd;
-        }
+        (
+            (c.mul::<F>(d).scale(2.0), c.sub(d).mul::<F>(c.add(d))),
+            unused,
+        )
     } else {
         // The arguments are scale invariant: lift a pair whose products could
         // fall into the subnormal range by an exact power of two.
@@ -543,8 +589,32 @@ fn from_quat_dd<const F: bool>(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64
         let (a, b) = lift(a, b, hab);
         let (c, d) = lift(c, d, hcd);
         let (bc, ad, ac, bd) = (b.mul::<F>(c), a.mul::<F>(d), a.mul::<F>(c), b.mul::<F>(d));
-        first = atan2_dd(bc.sub(ad), ac.add(bd));
-        third = atan2_dd(bc.add(ad), ac.sub(bd));
+        ((bc.sub(ad), ac.add(bd)), (bc.add(ad), ac.sub(bd)))
+    };
+    let [t_mid, t1, t2] = atan2_dd3::<V>([mid_args, o1, o2]);
+    let mid = 2.0 * t_mid;
+    let (first, mut third);
+    if lock0 {
+        // the zero goes to the angle that ends up last in sequence order
+        // (scipy's convention)
+        if seq.extrinsic {
+            first = t1;
+            third = 0.0;
+        } else {
+            first = 0.0;
+            third = t1;
+        }
+    } else if lock_pi {
+        if seq.extrinsic {
+            first = -t1;
+            third = 0.0;
+        } else {
+            first = 0.0;
+            third = t1;
+        }
+    } else {
+        first = t1;
+        third = t2;
     }
     if !proper {
         third *= sign;
@@ -675,8 +745,8 @@ mod tests {
             };
             for seq in ["xyz", "ZYX", "zxz", "YZY", "xzy", "XYX"] {
                 let s = EulerSeq::parse(seq).unwrap();
-                let a = from_quat_dd::<true>(&s, &q, 1e-7);
-                let b = from_quat_dd::<false>(&s, &q, 1e-7);
+                let a = from_quat_dd::<true, false>(&s, &q, 1e-7);
+                let b = from_quat_dd::<false, false>(&s, &q, 1e-7);
                 assert_eq!(a, b, "{seq} {q:?}");
             }
         }

@@ -235,6 +235,11 @@ class _CustomSet:
         """``fn`` on the poses ``X`` ``(n_poses, P)`` and the concatenated vectors
         ``V``: residuals ``(n, dim)`` and, with ``jacobians``, the Jacobians side by
         side ``(n, dim, Σ dof)``; shapes checked."""
+        dofs = [int(group.dof)] * len(self.poses) + self.vdims
+        if self.n == 0:  # an empty set (nothing observed yet): fn is not called
+            return np.zeros((0, self.dim)), (
+                np.zeros((0, self.dim, sum(dofs))) if jacobians else None
+            )
         args: list[Any] = [group.from_params(X[i]) for i in self.poses]
         for i, m in zip(self.vectors, self.vdims, strict=True):
             args.append(V[voff[i][:, None] + np.arange(m)])
@@ -251,8 +256,12 @@ class _CustomSet:
             )
         if not jacobians:
             return e, None
+        if out[1] is None:
+            raise TypeError(
+                "the solver needs the Jacobians: a custom factor function must return "
+                "(residuals, [one Jacobian a slot]), got (residuals, None)"
+            )
         js = list(out[1])
-        dofs = [int(group.dof)] * len(self.poses) + self.vdims
         if len(js) != len(dofs):
             raise ValueError(
                 f"a custom factor function must return {len(dofs)} Jacobians (one a slot), "
