@@ -178,28 +178,15 @@ impl CustomSpec {
         })
     }
 
-    fn to_set<'a, G: LieGroup<Scalar = f64>>(
-        &self,
+    /// The solver's set: `evaluate` calls `func` and copies its outputs into
+    /// the buffers the solver hands it (sized by the solver, which validates
+    /// the set's variables and slot dimensions first: `validate_custom`).
+    fn into_set<'a, G: LieGroup<Scalar = f64>>(
+        self,
         si: usize,
-        nvar: usize,
-        dof_of: &dyn Fn(usize) -> usize,
         failure: &'a Mutex<Option<PyErr>>,
-    ) -> PyResult<CustomFactors<'a, G>> {
-        let n = self.vars.len() / self.arity.max(1);
-        if let Some(q) = self.vars.iter().position(|&k| k >= nvar) {
-            return Err(err(format!(
-                "custom factor set {si}, factor {}: variable {} is out of range for {nvar} variables",
-                q / self.arity,
-                self.vars[q]
-            )));
-        }
-        let tot: usize = if n > 0 {
-            self.vars[..self.arity].iter().map(|&k| dof_of(k)).sum()
-        } else {
-            0
-        };
-        let (n_res, n_jac) = (n * self.dim, n * self.dim * tot);
-        let func = Python::attach(|py| self.func.clone_ref(py));
+    ) -> CustomFactors<'a, G> {
+        let func = self.func;
         let evaluate = move |x: &[G], v: &[f64], res: &mut [f64], jac: Option<&mut [f64]>| {
             Python::attach(|py| {
                 let r = (|| -> PyResult<()> {
@@ -216,40 +203,40 @@ impl CustomSpec {
                             "custom factor set {si}: the function must return (residuals, jacobians)"
                         ))
                     })?;
-                    let copy =
-                        |item: Bound<'_, PyAny>, want: usize, what: &str, dst: &mut [f64]| {
-                            let a: PyReadonlyArrayDyn<'_, f64> = item.extract()?;
-                            let sl = a.as_slice().map_err(|_| {
-                                err(format!(
-                                    "custom factor set {si}: {what} must be C-contiguous"
-                                ))
-                            })?;
-                            if sl.len() != want {
-                                return Err(err(format!(
-                                    "custom factor set {si}: {what} has {} values, expected {want}",
-                                    sl.len()
-                                )));
-                            }
-                            dst.copy_from_slice(sl);
-                            Ok(())
-                        };
-                    copy(t.get_item(0)?, n_res, "residuals", res)?;
+                    let copy = |item: Bound<'_, PyAny>, what: &str, dst: &mut [f64]| {
+                        let want = dst.len();
+                        let a: PyReadonlyArrayDyn<'_, f64> = item.extract()?;
+                        let sl = a.as_slice().map_err(|_| {
+                            err(format!(
+                                "custom factor set {si}: {what} must be C-contiguous"
+                            ))
+                        })?;
+                        if sl.len() != want {
+                            return Err(err(format!(
+                                "custom factor set {si}: {what} has {} values, expected {want}",
+                                sl.len()
+                            )));
+                        }
+                        dst.copy_from_slice(sl);
+                        Ok(())
+                    };
+                    copy(t.get_item(0)?, "residuals", res)?;
                     if let Some(j) = jac {
-                        copy(t.get_item(1)?, n_jac, "jacobians", j)?;
+                        copy(t.get_item(1)?, "jacobians", j)?;
                     }
                     Ok(())
                 })();
                 r.map_err(|e| keep(failure, e))
             })
         };
-        Ok(CustomFactors {
-            vars: self.vars.clone(),
+        CustomFactors {
+            vars: self.vars,
             arity: self.arity,
             dim: self.dim,
-            info: self.info.clone(),
+            info: self.info,
             robust: self.robust,
             evaluate: Box::new(evaluate),
-        })
+        }
     }
 }
 
@@ -303,7 +290,7 @@ fn run<'py, G>(
     prior_z: &PyReadonlyArray2<'py, f64>,
     prior_info: &PyReadonlyArray3<'py, f64>,
     opt: Options,
-    extra: &Extra<'py>,
+    extra: Extra<'py>,
 ) -> PyResult<Bound<'py, PyTuple>>
 where
     G: LieGroup<Scalar = f64> + Send + Sync,
@@ -358,14 +345,14 @@ where
             .collect(),
     };
     let vectors = extra.vectors()?;
-    let nvar = n + vectors.dims.len();
-    let dof_of = |k: usize| if k < n { d } else { vectors.dims[k - n] };
     // a Python exception raised by a callback, re-raised after the solve
     let failure: Mutex<Option<PyErr>> = Mutex::new(None);
-    let mut sets = Vec::with_capacity(extra.custom.len());
-    for (si, c) in extra.custom.iter().enumerate() {
-        sets.push(c.to_set::<G>(si, nvar, &dof_of, &failure)?);
-    }
+    let mut sets: Vec<CustomFactors<'_, G>> = extra
+        .custom
+        .into_iter()
+        .enumerate()
+        .map(|(si, c)| c.into_set(si, &failure))
+        .collect();
     let pcb = extra.progress.as_ref().map(|f| f.clone_ref(py));
     let mut progress = |h: &History| -> Result<(), SolveError> {
         let Some(f) = &pcb else { return Ok(()) };
@@ -511,7 +498,7 @@ fn pgo_solve<'py>(
                 &prior_z,
                 &prior_info,
                 opt,
-                &extra,
+                extra,
             )
         };
     }
