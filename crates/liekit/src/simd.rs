@@ -36,33 +36,27 @@ pub fn mat3_apply<T: Real>(
     assert_eq!(p.len() % 3, 0);
     #[cfg(target_arch = "x86_64")]
     {
-        if let Some((pf, of, mf, tf)) = as_f64(m, t, p, out) {
+        // the kernels' arguments in their own type (exact: T is that type)
+        fn re<T: Real, U: Real>(v: T) -> U {
+            U::from_f64(v.to_f64())
+        }
+        fn mm<T: Real, U: Real>(m: &[[T; 3]; 3]) -> [[U; 3]; 3] {
+            m.map(|r| r.map(re))
+        }
+        fn tt<T: Real, U: Real>(t: Option<&[T; 3]>) -> Option<[U; 3]> {
+            t.map(|t| t.map(re))
+        }
+        if let Some((pf, of)) = same_type::<T, f64>(p, out) {
             if std::is_x86_feature_detected!("avx2") {
-                let slow_f64 = |q: &[f64; 3]| -> [f64; 3] {
-                    let qt: [T; 3] = q.map(T::from_f64);
-                    slow(&qt).map(|v| v.to_f64())
-                };
+                let slow_f64 = |q: &[f64; 3]| slow(&q.map(re)).map(re);
                 // SAFETY: AVX2 is available (checked above).
-                let done = unsafe { mat3_apply_avx2(mf, tf, pf, of, &slow_f64) };
+                let done = unsafe { mat3_apply_avx2(mm(m), tt(t), pf, of, &slow_f64) };
                 return mat3_apply_scalar(m, t, &p[done * 3..], &mut out[done * 3..], slow);
             }
-        }
-        if core::any::TypeId::of::<T>() == core::any::TypeId::of::<f32>() {
-            // SAFETY: T is f32 (same size, alignment and representation).
-            let (pf, of) = unsafe {
-                (
-                    core::slice::from_raw_parts(p.as_ptr() as *const f32, p.len()),
-                    core::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut f32, out.len()),
-                )
-            };
-            let mf = m.map(|r| r.map(|v| v.to_f64() as f32));
-            let tf = t.map(|t| t.map(|v| v.to_f64() as f32));
-            let slow_f32 = |q: &[f32; 3]| -> [f32; 3] {
-                let qt: [T; 3] = q.map(|v| T::from_f64(v as f64));
-                slow(&qt).map(|v| v.to_f64() as f32)
-            };
+        } else if let Some((pf, of)) = same_type::<T, f32>(p, out) {
+            let slow_f32 = |q: &[f32; 3]| slow(&q.map(re)).map(re);
             // SSE is part of x86-64: no run-time check
-            let done = mat3_apply_sse_f32(mf, tf, pf, of, &slow_f32);
+            let done = mat3_apply_sse_f32(mm(m), tt(t), pf, of, &slow_f32);
             return mat3_apply_scalar(m, t, &p[done * 3..], &mut out[done * 3..], slow);
         }
     }
@@ -116,20 +110,8 @@ fn mat3_apply_sse_f32(
             let fin = |v: __m128| _mm_cmpeq_ps(_mm_sub_ps(v, v), zero);
             let ok = _mm_and_ps(_mm_and_ps(fin(ox), fin(oy)), fin(oz));
             if _mm_movemask_ps(ok) != 0xF {
-                for j in 0..4 {
-                    let i = 4 * k + j;
-                    let q: [f32; 3] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
-                    let yv = crate::quat::mat_vec(&m, &q);
-                    let r = if yv.iter().all(|v| v.is_finite()) {
-                        match t {
-                            Some(t) => [yv[0] + t[0], yv[1] + t[1], yv[2] + t[2]],
-                            None => yv,
-                        }
-                    } else {
-                        slow(&q)
-                    };
-                    out[3 * i..3 * i + 3].copy_from_slice(&r);
-                }
+                let r = 12 * k..12 * k + 12;
+                mat3_apply_scalar(&m, t.as_ref(), &p[r.clone()], &mut out[r], slow);
                 continue;
             }
             if let Some(tt) = tt {
@@ -162,7 +144,7 @@ fn mat3_apply_scalar<T: Real>(
     t: Option<&[T; 3]>,
     p: &[T],
     out: &mut [T],
-    slow: &(dyn Fn(&[T; 3]) -> [T; 3] + Sync),
+    slow: &dyn Fn(&[T; 3]) -> [T; 3],
 ) {
     for (x, o) in p.chunks_exact(3).zip(out.chunks_exact_mut(3)) {
         let x: &[T; 3] = x.try_into().unwrap();
@@ -178,28 +160,19 @@ fn mat3_apply_scalar<T: Real>(
     }
 }
 
-/// The arguments as float64 when `T` is `f64`.
+/// `p` and `out` as slices of `U` when `T` is `U`.
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::type_complexity)]
-fn as_f64<'a, T: Real>(
-    m: &[[T; 3]; 3],
-    t: Option<&[T; 3]>,
-    p: &'a [T],
-    out: &'a mut [T],
-) -> Option<(&'a [f64], &'a mut [f64], [[f64; 3]; 3], Option<[f64; 3]>)> {
-    if core::any::TypeId::of::<T>() != core::any::TypeId::of::<f64>() {
+fn same_type<'a, T: Real, U: Real>(p: &'a [T], out: &'a mut [T]) -> Option<(&'a [U], &'a mut [U])> {
+    if core::any::TypeId::of::<T>() != core::any::TypeId::of::<U>() {
         return None;
     }
-    // SAFETY: T is f64 (same size, alignment and representation).
-    let (pf, of) = unsafe {
-        (
-            core::slice::from_raw_parts(p.as_ptr() as *const f64, p.len()),
-            core::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut f64, out.len()),
-        )
-    };
-    let mf = m.map(|r| r.map(|v| v.to_f64()));
-    let tf = t.map(|t| t.map(|v| v.to_f64()));
-    Some((pf, of, mf, tf))
+    // SAFETY: T is U (same size, alignment and representation).
+    unsafe {
+        Some((
+            core::slice::from_raw_parts(p.as_ptr() as *const U, p.len()),
+            core::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut U, out.len()),
+        ))
+    }
 }
 
 /// Four points a step; returns how many points it did (a multiple of 4).
@@ -239,24 +212,12 @@ unsafe fn mat3_apply_avx2(
         // finite ⇔ v − v = 0 (NaN for ±∞ and NaN)
         let fin = |v: __m256d| _mm256_cmp_pd(_mm256_sub_pd(v, v), zero, _CMP_EQ_OQ);
         let ok = _mm256_and_pd(_mm256_and_pd(fin(ox), fin(oy)), fin(oz));
-        let dst = out.as_mut_ptr().add(12 * k);
         if _mm256_movemask_pd(ok) != 0xF {
-            for j in 0..4 {
-                let i = 4 * k + j;
-                let q: [f64; 3] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
-                let yv = crate::quat::mat_vec(&m, &q);
-                let r = if yv.iter().all(|v| v.is_finite()) {
-                    match t {
-                        Some(t) => [yv[0] + t[0], yv[1] + t[1], yv[2] + t[2]],
-                        None => yv,
-                    }
-                } else {
-                    slow(&q)
-                };
-                out[3 * i..3 * i + 3].copy_from_slice(&r);
-            }
+            let r = 12 * k..12 * k + 12;
+            mat3_apply_scalar(&m, t.as_ref(), &p[r.clone()], &mut out[r], slow);
             continue;
         }
+        let dst = out.as_mut_ptr().add(12 * k);
         if let Some(tt) = tt {
             ox = _mm256_add_pd(ox, tt[0]);
             oy = _mm256_add_pd(oy, tt[1]);
