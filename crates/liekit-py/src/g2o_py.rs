@@ -5,6 +5,8 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 
+use crate::text_py::repr;
+
 /// Scans the bytes of a g2o file: returns a dict with, for each fixed-width
 /// tag present, `tag -> (lines (k,) int64, ids (k, a) int64, values (k, w)
 /// float64, count_error, id_error, value_error)`; for `FIX` lines, `"FIX" ->
@@ -89,14 +91,6 @@ fn message(py: Python<'_>, tag: &str, e: Option<LineError>) -> Option<(u64, Stri
         FieldError::NonFinite => format!("{tag}: non-finite number"),
     };
     Some((e.line, what))
-}
-
-/// Python's `repr` of a token.
-fn repr(py: Python<'_>, s: &str) -> String {
-    PyString::new(py, s)
-        .repr()
-        .map(|r| r.to_string())
-        .unwrap_or_else(|_| format!("{s:?}"))
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -58,8 +58,9 @@ fn parse_table<'py>(
     PyTuple::new(py, [values.into_any(), lines.into_any(), ints])
 }
 
-/// Python's `repr` of a token (as the messages of the slow path printed it).
-fn repr(py: Python<'_>, s: &str) -> String {
+/// Python's `repr` of a token (as the messages of the slow path printed it;
+/// the g2o reader's messages too).
+pub(crate) fn repr(py: Python<'_>, s: &str) -> String {
     PyString::new(py, s)
         .repr()
         .map(|r| r.to_string())
