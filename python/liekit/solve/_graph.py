@@ -438,9 +438,6 @@ class PoseGraph:
             )
         return np.ascontiguousarray(p.reshape(-1, self._P))
 
-    def _information(self, name: str, info: ArrayLike, m: int) -> _F64:
-        return _information(name, info, m, self._D)
-
     def add_variables(self, x0: LieGroup) -> _I64:
         """Adds variables with initial values ``x0`` (a batch ``(k,)`` or one element).
 
@@ -495,7 +492,7 @@ class PoseGraph:
         if same.any():
             k = int(np.argmax(same))
             raise ValueError(f"factor {k} connects variable {int(ii[k])} to itself")
-        om = self._information("info", info, m)
+        om = _information("info", info, m, self._D)
         self._edges = np.concatenate([self._edges, np.stack([ii, jj], axis=1)])
         self._z = np.concatenate([self._z, p])
         self._raw_z = np.concatenate([self._raw_z, _raw_of(self._group, p) if raw is None else raw])
@@ -511,7 +508,7 @@ class PoseGraph:
             p = np.repeat(p, k, axis=0)
         if len(p) != k:
             raise ValueError(f"z must hold {k} elements (one per prior), got {len(p)}")
-        om = self._information("info", info, k)
+        om = _information("info", info, k, self._D)
         self._prior_i = np.concatenate([self._prior_i, ii])
         self._prior_z = np.concatenate([self._prior_z, p])
         self._prior_info = np.concatenate([self._prior_info, om])
