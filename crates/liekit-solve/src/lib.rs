@@ -508,7 +508,7 @@ where
         // ---- solve with (H + μ diag(H)) for the given μ; false when not PD
         let mut factor_solve = |mu: f64, rhs: &[f64], out: &mut [f64]| -> bool {
             let tf = Instant::now();
-            let ok = fac.solve(&st, &h, mu, rhs, out);
+            let ok = fac.solve(&h, mu, rhs, out);
             fac_time += tf.elapsed().as_secs_f64();
             ok
         };

@@ -186,7 +186,9 @@ impl Structure {
 
 /// The sparse Cholesky factorization of `H + μ diag(H)`: the ordering and the
 /// symbolic factorization, computed once, and the numeric factor's storage.
-pub(crate) struct Factorizer {
+pub(crate) struct Factorizer<'a> {
+    /// `H`'s pattern (checked once, in [`Factorizer::new`]).
+    sym: SymbolicSparseColMatRef<'a, usize>,
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
@@ -194,12 +196,12 @@ pub(crate) struct Factorizer {
     diag_idx: Vec<usize>,
 }
 
-impl Factorizer {
+impl<'a> Factorizer<'a> {
     /// AMD on the block graph and the symbolic factorization of `st`.
     /// `force_supernodal`: a supernodal factorization whatever faer's flop
     /// heuristic says (6-dof blocks make wide supernodes: measured faster on
     /// parking-garage and sphere2500; smaller blocks use the heuristic).
-    pub fn new(st: &Structure, force_supernodal: bool) -> Result<Factorizer, SolveError> {
+    pub fn new(st: &'a Structure, force_supernodal: bool) -> Result<Factorizer<'a>, SolveError> {
         let n = st.n;
         let nb = st.dim.len();
         let (bcol_ptr, brow_idx) = st.block_pattern();
@@ -248,6 +250,7 @@ impl Factorizer {
                 .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
         );
         Ok(Factorizer {
+            sym,
             symbolic,
             l_values,
             mem,
@@ -259,21 +262,13 @@ impl Factorizer {
     /// Solves `(H + μ diag(H)) out = rhs` (diagonal entries clamped below at
     /// 1e-12 in the damping term); `false` when the matrix is not numerically
     /// positive definite or the solution is not finite.
-    pub fn solve(
-        &mut self,
-        st: &Structure,
-        h: &[f64],
-        mu: f64,
-        rhs: &[f64],
-        out: &mut [f64],
-    ) -> bool {
-        let n = st.n;
+    pub fn solve(&mut self, h: &[f64], mu: f64, rhs: &[f64], out: &mut [f64]) -> bool {
+        let n = self.sym.nrows();
         self.hd.copy_from_slice(h);
         for &k in &self.diag_idx {
             self.hd[k] += mu * h[k].max(1e-12);
         }
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &st.col_ptr, None, &st.row_idx);
-        let a = SparseColMatRef::new(sym, &self.hd);
+        let a = SparseColMatRef::new(self.sym, &self.hd);
         let res = self.symbolic.factorize_numeric_llt::<f64>(
             &mut self.l_values,
             a,
