@@ -1066,7 +1066,7 @@ impl Element {
                 return with_one!(f32, g, G => {
                     let x = el::<G>(&a);
                     if !jacobians {
-                        Ok(vec_array(py, x.log().as_ref()))
+                        Ok(vec_array(py, x.log_as_batch().as_ref()))
                     } else {
                         let (t, j) = x.log_jac();
                         let d = G::DOF;
@@ -1340,7 +1340,7 @@ impl Element {
             return with_one!(f32, g, G => {
                 let tau = tangent_of::<G>(&v);
                 if !jacobians {
-                    new_inline(cls, g, pad(G::exp(&tau).params().as_ref(), f32))
+                    new_inline(cls, g, pad(G::exp_as_batch(&tau).params().as_ref(), f32))
                 } else {
                     let (x, j) = G::exp_jac(&tau);
                     let d = G::DOF;

@@ -546,6 +546,37 @@ fn simd_atan2<'py>(
     Ok(None)
 }
 
+/// `(sin x, cos x, in_range)` by the vectorized kernel SO(3)'s `exp` uses
+/// (`liekit::simd::sincos_each`), for `x` float64 or float32 `(n,)`; `None`
+/// where the CPU lacks AVX2 and FMA (exposed so the test suite can check it
+/// against a high-precision reference).
+#[pyfunction]
+fn simd_sincos<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, pyo3::types::PyTuple>>> {
+    fn go<'py, T: Float>(
+        py: Python<'py>,
+        x: &[T],
+    ) -> PyResult<Option<Bound<'py, pyo3::types::PyTuple>>> {
+        let Some(r) = liekit::simd::sincos_each(x) else {
+            return Ok(None);
+        };
+        let s = numpy::PyArray1::from_iter(py, r.iter().map(|v| v.0));
+        let c = numpy::PyArray1::from_iter(py, r.iter().map(|v| v.1));
+        let ok = numpy::PyArray1::from_iter(py, r.iter().map(|v| v.2));
+        Ok(Some(pyo3::types::PyTuple::new(
+            py,
+            [s.into_any(), c.into_any(), ok.into_any()],
+        )?))
+    }
+    if let Ok(a) = x.extract::<numpy::PyReadonlyArray1<'py, f64>>() {
+        return go(py, a.as_slice()?);
+    }
+    let a = x.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
+    go(py, a.as_slice()?)
+}
+
 /// Sets the number of threads large batches use (1 = single-threaded).
 #[pyfunction]
 fn set_num_threads(n: usize) {
@@ -594,6 +625,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OPERATIONS", ops::OPERATIONS.to_vec())?;
     m.add_function(wrap_pyfunction!(jacobian_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(simd_atan2, m)?)?;
+    m.add_function(wrap_pyfunction!(simd_sincos, m)?)?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(get_num_threads, m)?)?;
     m.add("PAR_MIN", batch::PAR_MIN)?;

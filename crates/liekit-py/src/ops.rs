@@ -122,16 +122,51 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
     finite: Option<&str>,
     f: impl Fn(&A) -> O + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
+        batch::map_arrays::<T, A, O, W>(data, o, f)
+    })
+}
+
+/// [`un`] for a kernel over ranges of elements: `f(inputs, outputs)` on
+/// contiguous ranges (`tail`'s and `out_tail`'s sizes per element), e.g. a
+/// vectorized [`LieGroup::exp_many`].
+#[allow(clippy::too_many_arguments)]
+fn un_blocks<'py, T: Float>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    name: &str,
+    tail: &[usize],
+    out_tail: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    finite: Option<&str>,
+    f: impl Fn(&[T], &mut [T]) + Sync + Send,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let (la, lo) = (tail.iter().product(), out_tail.iter().product());
+    un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
+        batch::map_blocks::<T, false>(data, la, o, lo, f)
+    })
+}
+
+/// The input checks and output of [`un`] and [`un_blocks`] around `body(inputs, outputs)`.
+#[allow(clippy::too_many_arguments)]
+fn un_with<'py, T: Float>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    name: &str,
+    tail: &[usize],
+    out_tail: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    finite: Option<&str>,
+    body: impl FnOnce(&[T], &mut [T]) + Send,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let inp = Input::<T>::new(x, name, tail)?;
     if let Some(what) = finite {
-        crate::check_finite(what, &inp, A::LEN)?;
+        crate::check_finite(what, &inp, tail.iter().product())?;
     }
     let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
     let o = out_slice(&out);
     let data = inp.data();
-    run(py, inp.len(), || {
-        batch::map_arrays::<T, A, O, W>(data, o, f)
-    });
+    run(py, inp.len(), || body(data, o));
     Ok(out)
 }
 
@@ -467,18 +502,7 @@ where
 {
     let (_, tn) = names(gid);
     let z = dims::<G>();
-    un::<G::Scalar, G::Tangent, G::Params, false>(
-        py,
-        v,
-        tn,
-        &z.d,
-        &z.p,
-        None,
-        Some(singular(tn)),
-        // (inlining left to the compiler: forcing it measured no faster)
-        |t| G::exp(t).params(),
-    )
-    .map(freeze)
+    un_blocks::<G::Scalar>(py, v, tn, &z.d, &z.p, None, Some(singular(tn)), G::exp_many).map(freeze)
 }
 
 /// "rotation vectors" → "rotation vector" (errors name one element).
@@ -504,18 +528,8 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Tangent, false>(
-        py,
-        x,
-        names(gid).0,
-        &z.p,
-        &z.d,
-        out,
-        None,
-        #[inline(always)]
-        |p| el::<G>(p).log(),
-    )
-    .map(|a| a.into_any())
+    un_blocks::<G::Scalar>(py, x, names(gid).0, &z.p, &z.d, out, None, G::log_many)
+        .map(|a| a.into_any())
 }
 
 fn inverse_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>

@@ -103,6 +103,39 @@ pub trait LieGroup: Copy + Sized {
     fn exp(tau: &Self::Tangent) -> Self;
     /// The logarithm map `Log: G → ℝ^DOF` (principal value).
     fn log(&self) -> Self::Tangent;
+    /// [`exp`](LieGroup::exp) of many tangents stored one after the other
+    /// (`tau.len() = DOF · n`) into their parameters (`out.len() = PARAMS ·
+    /// n`). SO(3) runs a vectorized kernel ([`crate::simd::so3::exp_many`]),
+    /// whose bits can differ from `exp`'s in the last place; the default is
+    /// the loop.
+    fn exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        let (d, p) = (Self::DOF, Self::PARAMS);
+        for (t, o) in tau.chunks_exact(d).zip(out.chunks_exact_mut(p)) {
+            o.copy_from_slice(Self::exp(Self::Tangent::from_slice(t)).params().as_ref());
+        }
+    }
+    /// [`exp`](LieGroup::exp) of one tangent as [`exp_many`](LieGroup::exp_many)
+    /// computes it: the bits a batch gives that element.
+    fn exp_as_batch(tau: &Self::Tangent) -> Self {
+        let mut p = Self::Params::zeroed();
+        Self::exp_many(tau.as_ref(), p.as_mut());
+        Self::from_params_unchecked(&p)
+    }
+    /// [`log`](LieGroup::log) as [`log_many`](LieGroup::log_many) computes it.
+    fn log_as_batch(&self) -> Self::Tangent {
+        let mut t = Self::Tangent::zeroed();
+        Self::log_many(self.params().as_ref(), t.as_mut());
+        t
+    }
+    /// [`log`](LieGroup::log) of many elements' parameters likewise
+    /// ([`crate::simd::so3::log_many`] for SO(3)).
+    fn log_many(x: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        let (d, p) = (Self::DOF, Self::PARAMS);
+        for (e, o) in x.chunks_exact(p).zip(out.chunks_exact_mut(d)) {
+            let t = Self::from_params_unchecked(Self::Params::from_slice(e)).log();
+            o.copy_from_slice(t.as_ref());
+        }
+    }
     /// Group product `self ∘ other`.
     fn compose(&self, other: &Self) -> Self;
     /// Group inverse.

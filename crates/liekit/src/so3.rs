@@ -394,6 +394,12 @@ impl<T: Real> LieGroup for So3<T> {
     fn log(&self) -> [T; 3] {
         log(&self.q)
     }
+    fn exp_many(tau: &[T], out: &mut [T]) {
+        crate::simd::so3::exp_many(tau, out)
+    }
+    fn log_many(x: &[T], out: &mut [T]) {
+        crate::simd::so3::log_many(x, out)
+    }
     #[inline(always)]
     fn compose(&self, other: &Self) -> Self {
         So3 {

@@ -13,6 +13,22 @@
 
 use crate::real::Real;
 
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+mod math;
+pub mod so3;
+
+#[cfg(target_arch = "x86_64")]
+pub use math::atan2x4;
+pub use math::sincos_each;
+
+/// Whether the CPU has AVX2 and FMA (detected once, then cached).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_avx2_fma() -> bool {
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+}
+
 /// `out[k] = M p_k (+ t)` for points `p` stored interleaved (`[x0, y0, z0, x1,
 /// …]`, `p.len() = out.len() = 3n`), each entry the left-to-right sum
 /// `(m_r0 x + m_r1 y) + m_r2 z`, then `+ t_r`: the bits of
@@ -186,22 +202,13 @@ unsafe fn mat3_apply_avx2(
     slow: &dyn Fn(&[f64; 3]) -> [f64; 3],
 ) -> usize {
     use core::arch::x86_64::*;
+    use lanes::{F64x4, Lanes};
     let n4 = p.len() / 12;
     let mm: [[__m256d; 3]; 3] = m.map(|r| r.map(|v| _mm256_set1_pd(v)));
     let tt: Option<[__m256d; 3]> = t.map(|t| t.map(|v| _mm256_set1_pd(v)));
     let zero = _mm256_setzero_pd();
     for k in 0..n4 {
-        let src = p.as_ptr().add(12 * k);
-        // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
-        let a = _mm256_loadu_pd(src);
-        let b = _mm256_loadu_pd(src.add(4));
-        let c = _mm256_loadu_pd(src.add(8));
-        let pp = _mm256_permute2f128_pd(a, b, 0x30); // [x0 y0 | x2 y2]
-        let qq = _mm256_permute2f128_pd(a, c, 0x21); // [z0 x1 | z2 x3]
-        let rr = _mm256_permute2f128_pd(b, c, 0x30); // [y1 z1 | y3 z3]
-        let x = _mm256_shuffle_pd(pp, qq, 0b1010);
-        let y = _mm256_shuffle_pd(pp, rr, 0b0101);
-        let z = _mm256_shuffle_pd(qq, rr, 0b1010);
+        let [x, y, z] = F64x4::load3(p.as_ptr().add(12 * k)).map(|v| v.0);
         let row = |r: usize| {
             _mm256_add_pd(
                 _mm256_add_pd(_mm256_mul_pd(mm[r][0], x), _mm256_mul_pd(mm[r][1], y)),
@@ -223,142 +230,9 @@ unsafe fn mat3_apply_avx2(
             oy = _mm256_add_pd(oy, tt[1]);
             oz = _mm256_add_pd(oz, tt[2]);
         }
-        let p2 = _mm256_shuffle_pd(ox, oy, 0b0000); // [x0 y0 | x2 y2]
-        let q2 = _mm256_shuffle_pd(oz, ox, 0b1010); // [z0 x1 | z2 x3]
-        let r2 = _mm256_shuffle_pd(oy, oz, 0b1111); // [y1 z1 | y3 z3]
-        _mm256_storeu_pd(dst, _mm256_permute2f128_pd(p2, q2, 0x20));
-        _mm256_storeu_pd(dst.add(4), _mm256_permute2f128_pd(r2, p2, 0x30));
-        _mm256_storeu_pd(dst.add(8), _mm256_permute2f128_pd(q2, r2, 0x31));
+        F64x4::store3([ox, oy, oz].map(F64x4), dst);
     }
     4 * n4
-}
-
-/// Coefficients of `P(s) = (atan(√s) − √s)/s^{3/2}` on `s ∈ [0, tan²(π/8)]`,
-/// highest degree first: a Chebyshev fit of degree 11 computed with mpmath
-/// (`mpmath.chebyfit`, 50 digits), whose error `2e-19` relative to `atan`
-/// is far below rounding.
-const ATAN_P: [f64; 12] = [
-    0.016285756855221028,
-    -0.034570561981427744,
-    0.04551593220626549,
-    -0.05230454270650244,
-    0.05878928997834775,
-    -0.06666424885738255,
-    0.07692296375032143,
-    -0.09090908753500877,
-    0.11111111105155447,
-    -0.14285714285659828,
-    0.19999999999999804,
-    -0.3333333333333333,
-];
-
-/// `atan2(y, x)` of four lanes (AVX2 + FMA), for finite or zero arguments
-/// (the signed zeros as IEEE / C99 `atan2`: `atan2(±0, +0) = ±0`,
-/// `atan2(±0, −0) = ±π`); NaN in, NaN out.
-///
-/// Method: `t = min/max(|x|, |y|) ∈ [0, 1]` with its residual
-/// `fma(−t, max, min)/max` carried; for `t > tan(π/8)`, `u = (t − 1)/(t + 1)`
-/// (the parts by `two_sum`, the quotient's residual by `fma`) and an offset
-/// π/4; `atan(u + u_lo) = u + u³ P(u²) + u_lo/(1 + u²)`; the octant's offset
-/// (0, π/4, π/2, 3π/4 or π, each as a double-double) and the sign of `u`
-/// chosen by blends, the offset's high part and `u` summed exactly
-/// (`two_sum`) and everything else added before the one final rounding.
-/// Measured against mpmath (40 digits) on 40 000 points (random directions
-/// over magnitudes 1e±30, ratios within 1e-6 of tan(π/8), 1, 1e-8 and 1e8,
-/// uniform ratios in both octants): at most 0.61 ulp, mean 0.21 (glibc's:
-/// correctly rounded); the signed zeros and axes exactly as libm.
-///
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline]
-pub unsafe fn atan2x4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-    use core::arch::x86_64::*;
-    let two_sum = |a: __m256d, b: __m256d| {
-        let s = _mm256_add_pd(a, b);
-        let bb = _mm256_sub_pd(s, a);
-        let e = _mm256_add_pd(_mm256_sub_pd(a, _mm256_sub_pd(s, bb)), _mm256_sub_pd(b, bb));
-        (s, e)
-    };
-    let (y, x) = (_mm256_loadu_pd(y.as_ptr()), _mm256_loadu_pd(x.as_ptr()));
-    let sign = _mm256_set1_pd(-0.0);
-    let one = _mm256_set1_pd(1.0);
-    let zero = _mm256_setzero_pd();
-    let ax = _mm256_andnot_pd(sign, x);
-    let ay = _mm256_andnot_pd(sign, y);
-    let swap = _mm256_cmp_pd(ay, ax, _CMP_GT_OQ);
-    let hi = _mm256_max_pd(ax, ay);
-    let lo = _mm256_min_pd(ax, ay);
-    // 0/0 (both zero) becomes 0/1: the offsets alone give the signed zeros' results
-    let hi1 = _mm256_blendv_pd(hi, one, _mm256_cmp_pd(hi, zero, _CMP_EQ_OQ));
-    let t = _mm256_div_pd(lo, hi1);
-    let t_lo = _mm256_div_pd(_mm256_fnmadd_pd(t, hi1, lo), hi1);
-    let red = _mm256_cmp_pd(t, _mm256_set1_pd(0.41421356237309503), _CMP_GT_OQ);
-    let (n, ne) = two_sum(t, _mm256_set1_pd(-1.0));
-    let (d, de) = two_sum(t, one);
-    let ur = _mm256_div_pd(n, d);
-    let rr = _mm256_fnmadd_pd(ur, d, n);
-    let ur_lo = _mm256_div_pd(
-        _mm256_fnmadd_pd(
-            ur,
-            _mm256_add_pd(de, t_lo),
-            _mm256_add_pd(rr, _mm256_add_pd(ne, t_lo)),
-        ),
-        d,
-    );
-    let u = _mm256_blendv_pd(t, ur, red);
-    let u_lo = _mm256_blendv_pd(t_lo, ur_lo, red);
-    let s = _mm256_mul_pd(u, u);
-    let mut p = _mm256_set1_pd(ATAN_P[0]);
-    for c in &ATAN_P[1..] {
-        p = _mm256_fmadd_pd(p, s, _mm256_set1_pd(*c));
-    }
-    let tail = _mm256_fmadd_pd(
-        _mm256_mul_pd(u, s),
-        p,
-        _mm256_div_pd(u_lo, _mm256_add_pd(one, s)),
-    );
-    // the octant: atan2 = off ± atan(u), off ∈ {0, π/4, π/2} for x ≥ 0 and
-    // π − that for x < 0 (the sign bit, so −0 counts as negative)
-    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
-    // (high, low): the double nearest each and the rest (mpmath, 50 digits)
-    const OFF: [(f64, f64); 5] = [
-        (0.0, 0.0),
-        (FRAC_PI_4, 3.061616997868383e-17),
-        (FRAC_PI_2, 6.123233995736766e-17),
-        (2.356194490192345, 9.184850993605148e-17),
-        (PI, 1.2246467991473532e-16),
-    ];
-    let xneg = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
-        _mm256_castpd_si256(_mm256_and_pd(x, sign)),
-        _mm256_castpd_si256(sign),
-    ));
-    let pick = |a: (f64, f64), b: (f64, f64), m: __m256d| {
-        (
-            _mm256_blendv_pd(_mm256_set1_pd(a.0), _mm256_set1_pd(b.0), m),
-            _mm256_blendv_pd(_mm256_set1_pd(a.1), _mm256_set1_pd(b.1), m),
-        )
-    };
-    let blend2 = |a: (__m256d, __m256d), b: (__m256d, __m256d), m: __m256d| {
-        (_mm256_blendv_pd(a.0, b.0, m), _mm256_blendv_pd(a.1, b.1, m))
-    };
-    let pos = blend2(pick(OFF[0], OFF[1], red), pick(OFF[2], OFF[1], red), swap);
-    let neg = blend2(pick(OFF[4], OFF[3], red), pick(OFF[2], OFF[3], red), swap);
-    let (off_hi, off_lo) = blend2(pos, neg, xneg);
-    // atan(u) enters with + unless exactly one of swap, x < 0 holds
-    let sg = _mm256_and_pd(_mm256_xor_pd(swap, xneg), sign);
-    let (sh, se) = two_sum(off_hi, _mm256_xor_pd(u, sg));
-    let r = _mm256_add_pd(
-        sh,
-        _mm256_add_pd(se, _mm256_add_pd(_mm256_xor_pd(tail, sg), off_lo)),
-    );
-    let r = _mm256_or_pd(r, _mm256_and_pd(y, sign));
-    // a NaN argument gives NaN (max/min above would drop it)
-    let r = _mm256_blendv_pd(r, _mm256_add_pd(x, y), _mm256_cmp_pd(x, y, _CMP_UNORD_Q));
-    let mut out = [0.0; 4];
-    _mm256_storeu_pd(out.as_mut_ptr(), r);
-    out
 }
 
 #[cfg(test)]

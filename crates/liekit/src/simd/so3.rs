@@ -1,0 +1,170 @@
+//! SO(3)'s `Exp` and `Log` over many elements, a SIMD block at a time.
+//!
+//! The same formulas as [`crate::so3::exp`] and [`crate::so3::log`], with
+//! the same branches taken per element by blends, written once over
+//! [`Lanes`] and compiled for AVX2 + FMA (four float64 or eight float32
+//! lanes). The elementary functions are this crate's ([`super::math`]):
+//! `sin`/`cos` within 0.75 ulp, `atan2` within 0.61 ulp, where libm's are
+//! correctly rounded or nearly, so **the results can differ from the
+//! element-wise functions in the last bits** (both are tested against
+//! mpmath). On one machine every element gets the same bits wherever it
+//! sits in a batch: lanes are independent, the last partial block is
+//! padded, and the elements a block cannot take exactly (non-finite input,
+//! a norm that needs rescaling, an angle beyond the reduction's range) are
+//! computed by the element-wise function, which depends on the element
+//! alone.
+
+use crate::real::Real;
+
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{F64x4, Lanes};
+
+/// `Exp` of `n` rotation vectors `w` (`3n` values) into `n` quaternions
+/// `out` (`4n`): [`crate::so3::exp`] of each, vectorized where the CPU has
+/// AVX2 and FMA (float64 for now), else that function's loop.
+pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) {
+    assert_eq!(w.len() / 3, out.len() / 4);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some((wf, of)) = super::same_type::<T, f64>(w, out) {
+            if super::has_avx2_fma() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { exp_avx2::<F64x4>(wf, of) };
+            }
+        }
+    }
+    for (x, o) in w.chunks_exact(3).zip(out.chunks_exact_mut(4)) {
+        o.copy_from_slice(&crate::so3::exp(x.try_into().unwrap()));
+    }
+}
+
+/// `Log` of `n` unit quaternions `q` (`4n` values) into `n` rotation
+/// vectors `out` (`3n`): [`crate::so3::log`] of each, vectorized like
+/// [`exp_many`].
+pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
+    assert_eq!(q.len() / 4, out.len() / 3);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some((qf, of)) = super::same_type::<T, f64>(q, out) {
+            if super::has_avx2_fma() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { log_avx2_f64(qf, of) };
+            }
+        }
+    }
+    for (x, o) in q.chunks_exact(4).zip(out.chunks_exact_mut(3)) {
+        o.copy_from_slice(&crate::so3::log(x.try_into().unwrap()));
+    }
+}
+
+/// Runs `block(input, output)` on every full block of `V::N` elements
+/// (`a` input and `b` output values each), then on the rest padded with
+/// `pad` (an input every lane takes without falling back).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn blocks<V: Lanes>(
+    inp: &[V::S],
+    a: usize,
+    out: &mut [V::S],
+    b: usize,
+    pad: V::S,
+    block: impl Fn(*const V::S, *mut V::S),
+) {
+    let n = V::N;
+    let full = inp.len() / a / n;
+    for k in 0..full {
+        block(inp.as_ptr().add(k * n * a), out.as_mut_ptr().add(k * n * b));
+    }
+    let rest = inp.len() / a - full * n;
+    if rest > 0 {
+        let mut i = [pad; 32];
+        let mut o = [pad; 32];
+        i[..rest * a].copy_from_slice(&inp[full * n * a..]);
+        block(i.as_ptr(), o.as_mut_ptr());
+        out[full * n * b..].copy_from_slice(&o[..rest * b]);
+    }
+}
+
+/// `x² + y² + z²` summed left to right, as [`crate::real::norm`] does, and
+/// whether `norm` would return its square root as is (the sum neither
+/// overflowed nor lost bits to underflow, or is zero).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn sum_sq<V: Lanes>([x, y, z]: [V; 3]) -> (V, V) {
+    let s = x.mul(x).add(y.mul(y)).add(z.mul(z));
+    let t = |v: V::S| V::splat(v.to_f64());
+    let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
+    let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
+    let zero = V::splat(0.0);
+    let fast = t(small).lt(s).and(s.lt(t(big))).or(s.eq(zero));
+    (s, fast)
+}
+
+/// [`exp_many`] in blocks; lanes outside the block's range by [`crate::so3::exp`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) {
+    let c = |v: V::S| V::splat(v.to_f64());
+    let eps4 = V::S::EPS_POW_QUARTER;
+    blocks::<V>(w, 3, out, 4, V::S::ZERO, |pi, po| {
+        let v = V::load3(pi);
+        let (s, fast) = sum_sq(v);
+        let theta = s.sqrt();
+        let (sn, cs, ok) = super::math::sincos(theta.mul(c(V::S::HALF)));
+        // the series below EPSILON^(1/4), as `series::half_angle_coeffs`
+        let ser = theta.lt(c(eps4));
+        let t2 = theta.mul(theta);
+        let c_ser = c(V::S::ONE)
+            .sub(t2.mul(c(V::S::from_f64(1.0 / 8.0))))
+            .add(t2.mul(t2).mul(c(V::S::from_f64(1.0 / 384.0))));
+        let k_ser = c(V::S::HALF).sub(t2.mul(c(V::S::from_f64(1.0 / 48.0))));
+        let k = sn.div(theta).blend(k_ser, ser);
+        let cw = cs.blend(c_ser, ser);
+        V::store4([k.mul(v[0]), k.mul(v[1]), k.mul(v[2]), cw], po);
+        let good = fast.and(ok.or(ser));
+        if !good.all() {
+            let bad = !good.bits();
+            for l in 0..V::N {
+                if bad & (1 << l) != 0 {
+                    let x = core::slice::from_raw_parts(pi.add(3 * l), 3);
+                    let q = crate::so3::exp(x.try_into().unwrap());
+                    core::ptr::copy_nonoverlapping(q.as_ptr(), po.add(4 * l), 4);
+                }
+            }
+        }
+    });
+}
+
+/// [`log_many`] in float64 blocks of four.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn log_avx2_f64(q: &[f64], out: &mut [f64]) {
+    let c = F64x4::splat;
+    blocks::<F64x4>(q, 4, out, 3, 0.0, |pi, po| {
+        let [x, y, z, w] = F64x4::load4(pi);
+        let (s, fast) = sum_sq([x, y, z]);
+        let n = s.sqrt();
+        let aw = w.abs();
+        // `series::atan_ratio(n, |w|)`, both branches
+        let ser = n.lt(c(f64::EPS_POW_QUARTER * 0.5));
+        let inv_w = c(1.0).div(aw);
+        let xx = n.mul(inv_w);
+        let f_ser = c(2.0)
+            .mul(inv_w)
+            .mul(c(1.0).sub(xx.mul(xx).mul(c(1.0 / 3.0))));
+        let at = F64x4(super::math::atan2_pd(n.0, aw.0));
+        let f = c(2.0).mul(at).div(n).blend(f_ser, ser);
+        let f = f.blend(f.xor(c(-0.0)), w.lt(c(0.0)));
+        F64x4::store3([f.mul(x), f.mul(y), f.mul(z)], po);
+        if !fast.all() {
+            let bad = !fast.bits();
+            for l in 0..4 {
+                if bad & (1 << l) != 0 {
+                    let e = core::slice::from_raw_parts(pi.add(4 * l), 4);
+                    let r = crate::so3::log(e.try_into().unwrap());
+                    core::ptr::copy_nonoverlapping(r.as_ptr(), po.add(3 * l), 3);
+                }
+            }
+        }
+    });
+}
