@@ -19,7 +19,7 @@ SINCOS = getattr(_core, "simd_sincos", None)
 pytestmark = pytest.mark.skipif(SINCOS is None, reason="this build has no simd_sincos")
 
 # the end of the reduction's range: (K_MAX + 1/2) π/2
-LIMIT = {np.float64: (2**20 - 0.5) * np.pi / 2}
+LIMIT = {np.float64: (2**20 - 0.5) * np.pi / 2, np.float32: (2**12 - 0.5) * np.pi / 2}
 
 
 def _run(x):
@@ -59,7 +59,7 @@ def _points(rng, dtype, n):
     return np.concatenate([p.astype(dtype) for p in parts])
 
 
-@pytest.mark.parametrize("dtype", [np.float64])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_within_an_ulp_of_mpmath_everywhere(dtype):
     rng = np.random.default_rng(7)
     x = _points(rng, dtype, 1500)
@@ -73,10 +73,13 @@ def test_within_an_ulp_of_mpmath_everywhere(dtype):
     assert ec.max() <= 0.8, (ec.max(), x[np.argmax(ec)])
 
 
-@pytest.mark.parametrize("dtype", [np.float64])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_signed_zero_and_out_of_range_lanes(dtype):
     lim = LIMIT[dtype]
-    x = np.array([0.0, -0.0, lim * 0.999, lim * 1.01, -lim * 1.01, 1e300, np.inf, np.nan], dtype)
+    x = np.array(
+        [0.0, -0.0, lim * 0.999, lim * 1.01, -lim * 1.01, np.finfo(dtype).max, np.inf, np.nan],
+        dtype,
+    )
     s, c, ok = _run(x)
     assert np.signbit(s[:2]).tolist() == [False, True] and (s[:2] == 0).all() and (c[:2] == 1).all()
     assert ok.tolist() == [True, True, True, False, False, False, False, False]

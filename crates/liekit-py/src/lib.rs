@@ -512,38 +512,31 @@ fn jacobian_coefficients<'py>(
     }).map(|a| a.into_any()))
 }
 
-/// `atan2(y, x)` by the vectorized kernel the Euler angles use
-/// (`liekit::simd::atan2x4`), four lanes at a time, for `y`, `x` float64
-/// `(n,)` with `n` a multiple of 4; `None` where the CPU lacks AVX2 and FMA
-/// (exposed so the test suite can check it against a high-precision reference).
+/// `atan2(y, x)` by the vectorized kernel the Euler angles and SO(3)'s `log`
+/// use (`liekit::simd::atan2_each`), for `y`, `x` float64 or float32 `(n,)`
+/// of one dtype; `None` where the CPU lacks AVX2 and FMA (exposed so the
+/// test suite can check it against a high-precision reference).
 #[pyfunction]
 fn simd_atan2<'py>(
     py: Python<'py>,
-    y: numpy::PyReadonlyArray1<'py, f64>,
-    x: numpy::PyReadonlyArray1<'py, f64>,
-) -> PyResult<Option<Bound<'py, numpy::PyArray1<f64>>>> {
-    let (y, x) = (y.as_slice()?, x.as_slice()?);
-    if y.len() != x.len() || y.len() % 4 != 0 {
-        return Err(pyo3::exceptions::PyValueError::new_err(
-            "y and x must have the same length, a multiple of 4",
-        ));
-    }
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            let mut out = Vec::with_capacity(y.len());
-            for (yc, xc) in y.chunks_exact(4).zip(x.chunks_exact(4)) {
-                // SAFETY: the CPU supports AVX2 and FMA (checked above).
-                let r = unsafe {
-                    liekit::simd::atan2x4(yc.try_into().unwrap(), xc.try_into().unwrap())
-                };
-                out.extend_from_slice(&r);
-            }
-            return Ok(Some(numpy::PyArray1::from_vec(py, out)));
+    y: &Bound<'py, PyAny>,
+    x: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    fn go<'py, T: Float>(py: Python<'py>, y: &[T], x: &[T]) -> PyResult<Option<Bound<'py, PyAny>>> {
+        if y.len() != x.len() {
+            return Err(PyValueError::new_err("y and x must have the same length"));
         }
+        Ok(liekit::simd::atan2_each(y, x).map(|r| numpy::PyArray1::from_vec(py, r).into_any()))
     }
-    let _ = py;
-    Ok(None)
+    if let (Ok(a), Ok(b)) = (
+        y.extract::<numpy::PyReadonlyArray1<'py, f64>>(),
+        x.extract::<numpy::PyReadonlyArray1<'py, f64>>(),
+    ) {
+        return go(py, a.as_slice()?, b.as_slice()?);
+    }
+    let a = y.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
+    let b = x.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
+    go(py, a.as_slice()?, b.as_slice()?)
 }
 
 /// `(sin x, cos x, in_range)` by the vectorized kernel SO(3)'s `exp` uses

@@ -28,6 +28,13 @@ pub(crate) trait Lanes: Copy {
     const PIO2: [f64; 3];
     /// The largest quadrant number the reduction handles exactly.
     const K_MAX: f64;
+    /// Coefficients of `(atan(√s) − √s)/s^{3/2}` on `s ∈ [0, tan²(π/8)]`,
+    /// highest degree first (see [`super::math::atan2`]).
+    const ATAN: &'static [f64];
+    /// tan(π/8), where `atan2` switches to `(t − 1)/(t + 1)`.
+    const TAN_PI_8: f64;
+    /// 0, π/4, π/2, 3π/4 and π, each as the float nearest it and the rest.
+    const OCTANTS: [(f64, f64); 5];
 
     /// All lanes `x` (rounded to `S`).
     fn splat(x: f64) -> Self;
@@ -77,8 +84,15 @@ pub(crate) trait Lanes: Copy {
     /// `!self & o`.
     fn andnot(self, o: Self) -> Self;
     fn xor(self, o: Self) -> Self;
-    /// Lanes of `b` where `m` is true, of `self` elsewhere.
+    /// Lanes of `b` where `m`'s sign bit is set (a true mask, or a negative
+    /// number), of `self` elsewhere.
     fn blend(self, b: Self, m: Self) -> Self;
+    /// IEEE `maxps`/`maxpd`: `o` unless `self > o`.
+    fn max(self, o: Self) -> Self;
+    /// IEEE `minps`/`minpd`: `o` unless `self < o`.
+    fn min(self, o: Self) -> Self;
+    /// Either is NaN.
+    fn unord(self, o: Self) -> Self;
     /// `self < o` (false for NaN).
     fn lt(self, o: Self) -> Self;
     /// `self ≤ o` (false for NaN).
@@ -101,6 +115,47 @@ pub(crate) trait Lanes: Copy {
     fn all(self) -> bool {
         self.bits() == (1u32 << Self::N) - 1
     }
+}
+
+/// The methods of [`Lanes`] that are one intrinsic each, for the wrapper
+/// `$t`: binary operations, comparisons (`cmp` with a predicate), and the
+/// fused, square root, rounding and blend intrinsics.
+macro_rules! lane_ops {
+    ($t:ident; bin $($m:ident $i:ident),*; cmp $cmp:ident $($c:ident $p:ident),*;
+     $fma:ident, $fnma:ident, $sqrt:ident, $round:ident, $blend:ident) => {
+        $(
+            #[inline(always)]
+            fn $m(self, o: Self) -> Self {
+                $t(unsafe { $i(self.0, o.0) })
+            }
+        )*
+        $(
+            #[inline(always)]
+            fn $c(self, o: Self) -> Self {
+                $t(unsafe { $cmp(self.0, o.0, $p) })
+            }
+        )*
+        #[inline(always)]
+        fn fma(self, b: Self, c: Self) -> Self {
+            $t(unsafe { $fma(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn fnma(self, b: Self, c: Self) -> Self {
+            $t(unsafe { $fnma(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            $t(unsafe { $sqrt(self.0) })
+        }
+        #[inline(always)]
+        fn round(self) -> Self {
+            $t(unsafe { $round(self.0, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC) })
+        }
+        #[inline(always)]
+        fn blend(self, b: Self, m: Self) -> Self {
+            $t(unsafe { $blend(self.0, b.0, m.0) })
+        }
+    };
 }
 
 /// Four float64 lanes (AVX2).
@@ -139,6 +194,32 @@ impl Lanes for F64x4 {
         2.0222662487959506e-21,
     ];
     const K_MAX: f64 = 1048575.0;
+    /// A Chebyshev fit of degree 11 computed with mpmath (`mpmath.chebyfit`,
+    /// 50 digits), whose error `2e-19` relative to `atan` is far below
+    /// rounding.
+    const ATAN: &'static [f64] = &[
+        0.016285756855221028,
+        -0.034570561981427744,
+        0.04551593220626549,
+        -0.05230454270650244,
+        0.05878928997834775,
+        -0.06666424885738255,
+        0.07692296375032143,
+        -0.09090908753500877,
+        0.11111111105155447,
+        -0.14285714285659828,
+        0.19999999999999804,
+        -0.3333333333333333,
+    ];
+    const TAN_PI_8: f64 = 0.41421356237309503;
+    /// (mpmath, 50 digits)
+    const OCTANTS: [(f64, f64); 5] = [
+        (0.0, 0.0),
+        (core::f64::consts::FRAC_PI_4, 3.061616997868383e-17),
+        (core::f64::consts::FRAC_PI_2, 6.123233995736766e-17),
+        (2.356194490192345, 9.184850993605148e-17),
+        (core::f64::consts::PI, 1.2246467991473532e-16),
+    ];
 
     #[inline(always)]
     fn splat(x: f64) -> Self {
@@ -190,70 +271,12 @@ impl Lanes for F64x4 {
         }
     }
 
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_add_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_sub_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_mul_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn div(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_div_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn fma(self, b: Self, c: Self) -> Self {
-        F64x4(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
-    }
-    #[inline(always)]
-    fn fnma(self, b: Self, c: Self) -> Self {
-        F64x4(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        F64x4(unsafe { _mm256_sqrt_pd(self.0) })
-    }
-    #[inline(always)]
-    fn round(self) -> Self {
-        F64x4(unsafe { _mm256_round_pd(self.0, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC) })
-    }
-    #[inline(always)]
-    fn and(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_and_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn or(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_or_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn andnot(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_andnot_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn xor(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_xor_pd(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn blend(self, b: Self, m: Self) -> Self {
-        F64x4(unsafe { _mm256_blendv_pd(self.0, b.0, m.0) })
-    }
-    #[inline(always)]
-    fn lt(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_cmp_pd(self.0, o.0, _CMP_LT_OQ) })
-    }
-    #[inline(always)]
-    fn le(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_cmp_pd(self.0, o.0, _CMP_LE_OQ) })
-    }
-    #[inline(always)]
-    fn eq(self, o: Self) -> Self {
-        F64x4(unsafe { _mm256_cmp_pd(self.0, o.0, _CMP_EQ_OQ) })
-    }
+    lane_ops!(F64x4;
+        bin add _mm256_add_pd, sub _mm256_sub_pd, mul _mm256_mul_pd, div _mm256_div_pd,
+            and _mm256_and_pd, or _mm256_or_pd, andnot _mm256_andnot_pd, xor _mm256_xor_pd,
+            max _mm256_max_pd, min _mm256_min_pd;
+        cmp _mm256_cmp_pd unord _CMP_UNORD_Q, lt _CMP_LT_OQ, le _CMP_LE_OQ, eq _CMP_EQ_OQ;
+        _mm256_fmadd_pd, _mm256_fnmadd_pd, _mm256_sqrt_pd, _mm256_round_pd, _mm256_blendv_pd);
     #[inline(always)]
     fn bits(self) -> u32 {
         unsafe { _mm256_movemask_pd(self.0) as u32 }
@@ -291,5 +314,191 @@ unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
         _mm256_permute2f128_pd(t1, t3, 0x20),
         _mm256_permute2f128_pd(t0, t2, 0x31),
         _mm256_permute2f128_pd(t1, t3, 0x31),
+    ]
+}
+
+/// Eight float32 lanes (AVX2).
+#[derive(Clone, Copy)]
+pub(crate) struct F32x8(pub __m256);
+
+impl Lanes for F32x8 {
+    type S = f32;
+    const N: usize = 8;
+    /// A degree-3 Chebyshev fit (as float64's, coefficients rounded to
+    /// float32): relative error 3.1e-8 of a term at most 0.103 of `sin r`.
+    const SIN: &'static [f64] = &[
+        -0.1666666716337204,
+        0.008333331905305386,
+        -0.00019840087043121457,
+        2.7249925551586784e-06,
+    ];
+    /// Likewise: relative error 3.0e-8 of a term at most 0.016 of `cos r`.
+    const COS: &'static [f64] = &[
+        0.0416666679084301,
+        -0.00138888880610466,
+        2.480059993104078e-05,
+        -2.730095900460583e-07,
+    ];
+    /// 12, 12 and 24 significant bits: `k·C1`, `k·C2` exact for `|k| < 2¹²`,
+    /// the three within 3.6e-18 (relative) of π/2.
+    const PIO2: [f64; 3] = [
+        1.57080078125,
+        -4.453584551811218e-06,
+        -8.705515752716053e-10,
+    ];
+    const K_MAX: f64 = 4095.0;
+    /// A degree-4 Chebyshev fit (mpmath, coefficients rounded to float32):
+    /// relative error 5.8e-8 of a term at most 0.057 of `atan`.
+    const ATAN: &'static [f64] = &[
+        -0.06451927870512009,
+        0.10743731260299683,
+        -0.14263956248760223,
+        0.19999539852142334,
+        -0.3333333134651184,
+    ];
+    const TAN_PI_8: f64 = 0.4142135679721832;
+    /// (mpmath, 50 digits)
+    const OCTANTS: [(f64, f64); 5] = [
+        (0.0, 0.0),
+        (0.7853981852531433, -2.1855694143368964e-08),
+        (1.5707963705062866, -4.371138828673793e-08),
+        (2.356194496154785, -5.962440319251527e-09),
+        (3.1415927410125732, -8.742277657347586e-08),
+    ];
+
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        // SAFETY: AVX is enabled in every caller (see the module's doc).
+        F32x8(unsafe { _mm256_set1_ps(x as f32) })
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f32) -> Self {
+        F32x8(_mm256_loadu_ps(p))
+    }
+    #[inline(always)]
+    unsafe fn store(self, p: *mut f32) {
+        _mm256_storeu_ps(p, self.0)
+    }
+    #[inline(always)]
+    unsafe fn load3(p: *const f32) -> [Self; 3] {
+        let a = load3_ps(p);
+        let b = load3_ps(p.add(12));
+        core::array::from_fn(|i| F32x8(_mm256_set_m128(b[i], a[i])))
+    }
+    #[inline(always)]
+    unsafe fn store3(v: [Self; 3], p: *mut f32) {
+        let lo = v.map(|x| _mm256_castps256_ps128(x.0));
+        let hi = v.map(|x| _mm256_extractf128_ps(x.0, 1));
+        store3_ps(lo, p);
+        store3_ps(hi, p.add(12));
+    }
+    #[inline(always)]
+    unsafe fn load4(p: *const f32) -> [Self; 4] {
+        let a = transpose4_ps(core::array::from_fn(|i| _mm_loadu_ps(p.add(4 * i))));
+        let b = transpose4_ps(core::array::from_fn(|i| _mm_loadu_ps(p.add(16 + 4 * i))));
+        core::array::from_fn(|i| F32x8(_mm256_set_m128(b[i], a[i])))
+    }
+    #[inline(always)]
+    unsafe fn store4(v: [Self; 4], p: *mut f32) {
+        let a = transpose4_ps(v.map(|x| _mm256_castps256_ps128(x.0)));
+        let b = transpose4_ps(v.map(|x| _mm256_extractf128_ps(x.0, 1)));
+        for i in 0..4 {
+            _mm_storeu_ps(p.add(4 * i), a[i]);
+            _mm_storeu_ps(p.add(16 + 4 * i), b[i]);
+        }
+    }
+
+    lane_ops!(F32x8;
+        bin add _mm256_add_ps, sub _mm256_sub_ps, mul _mm256_mul_ps, div _mm256_div_ps,
+            and _mm256_and_ps, or _mm256_or_ps, andnot _mm256_andnot_ps, xor _mm256_xor_ps,
+            max _mm256_max_ps, min _mm256_min_ps;
+        cmp _mm256_cmp_ps unord _CMP_UNORD_Q, lt _CMP_LT_OQ, le _CMP_LE_OQ, eq _CMP_EQ_OQ;
+        _mm256_fmadd_ps, _mm256_fnmadd_ps, _mm256_sqrt_ps, _mm256_round_ps, _mm256_blendv_ps);
+    #[inline(always)]
+    fn bits(self) -> u32 {
+        unsafe { _mm256_movemask_ps(self.0) as u32 }
+    }
+    #[inline(always)]
+    fn quadrant_signs(self) -> (Self, Self, Self) {
+        // k + 1.5·2²³ holds k (two's complement) in its low mantissa bits
+        unsafe {
+            let b = _mm256_castps_si256(_mm256_add_ps(self.0, _mm256_set1_ps(12582912.0)));
+            let b1 = _mm256_add_epi32(b, _mm256_set1_epi32(1));
+            (
+                F32x8(_mm256_castsi256_ps(_mm256_slli_epi32(b, 31))),
+                F32x8(_mm256_castsi256_ps(_mm256_slli_epi32(
+                    _mm256_srli_epi32(b, 1),
+                    31,
+                ))),
+                F32x8(_mm256_castsi256_ps(_mm256_slli_epi32(
+                    _mm256_srli_epi32(b1, 1),
+                    31,
+                ))),
+            )
+        }
+    }
+}
+
+/// `_MM_SHUFFLE(d, c, b, a)`: lanes `[a, b]` of the first operand, `[c, d]`
+/// of the second.
+const fn sh(a: i32, b: i32, c: i32, d: i32) -> i32 {
+    (d << 6) | (c << 4) | (b << 2) | a
+}
+
+/// Four float32 elements of 3 interleaved values as `[x, y, z]` (SSE).
+///
+/// # Safety
+/// `p` must point at 12 readable values.
+#[inline(always)]
+pub(crate) unsafe fn load3_ps(p: *const f32) -> [__m128; 3] {
+    // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
+    let a = _mm_loadu_ps(p);
+    let b = _mm_loadu_ps(p.add(4));
+    let c = _mm_loadu_ps(p.add(8));
+    let x1 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(a, a); // [x0 · x1 ·]
+    let x2 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(b, c); // [x2 · x3 ·]
+    let y1 = _mm_shuffle_ps::<{ sh(1, 1, 0, 0) }>(a, b); // [y0 · y1 ·]
+    let y2 = _mm_shuffle_ps::<{ sh(3, 3, 2, 2) }>(b, c); // [y2 · y3 ·]
+    let z1 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(a, b); // [z0 · z1 ·]
+    let z2 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(c, c); // [z2 · z3 ·]
+    [
+        _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(x1, x2),
+        _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(y1, y2),
+        _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(z1, z2),
+    ]
+}
+
+/// The inverse of [`load3_ps`].
+///
+/// # Safety
+/// `p` must point at 12 writable values.
+#[inline(always)]
+pub(crate) unsafe fn store3_ps([ox, oy, oz]: [__m128; 3], p: *mut f32) {
+    let lo = _mm_unpacklo_ps(ox, oy); // [x0 y0 x1 y1]
+    let hi = _mm_unpackhi_ps(ox, oy); // [x2 y2 x3 y3]
+    let zx = _mm_shuffle_ps::<{ sh(0, 0, 1, 1) }>(oz, ox); // [z0 · x1 ·]
+    let a2 = _mm_shuffle_ps::<{ sh(0, 1, 0, 2) }>(lo, zx);
+    let yz = _mm_shuffle_ps::<{ sh(1, 1, 1, 1) }>(oy, oz); // [y1 · z1 ·]
+    let b2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 1) }>(yz, hi);
+    let zx3 = _mm_shuffle_ps::<{ sh(2, 2, 3, 3) }>(oz, ox); // [z2 · x3 ·]
+    let yz3 = _mm_shuffle_ps::<{ sh(3, 3, 3, 3) }>(oy, oz); // [y3 · z3 ·]
+    let c2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(zx3, yz3);
+    _mm_storeu_ps(p, a2);
+    _mm_storeu_ps(p.add(4), b2);
+    _mm_storeu_ps(p.add(8), c2);
+}
+
+/// The 4 × 4 transposition of float32 rows `r`.
+#[inline(always)]
+unsafe fn transpose4_ps(r: [__m128; 4]) -> [__m128; 4] {
+    let t0 = _mm_unpacklo_ps(r[0], r[1]); // [a0 b0 a1 b1]
+    let t1 = _mm_unpackhi_ps(r[0], r[1]); // [a2 b2 a3 b3]
+    let t2 = _mm_unpacklo_ps(r[2], r[3]); // [c0 d0 c1 d1]
+    let t3 = _mm_unpackhi_ps(r[2], r[3]); // [c2 d2 c3 d3]
+    [
+        _mm_movelh_ps(t0, t2),
+        _mm_movehl_ps(t2, t0),
+        _mm_movelh_ps(t1, t3),
+        _mm_movehl_ps(t3, t1),
     ]
 }

@@ -1,39 +1,8 @@
 //! Vectorized elementary functions with proven error bounds: `atan2`, `sin`/`cos`.
 
-/// Coefficients of `P(s) = (atan(√s) − √s)/s^{3/2}` on `s ∈ [0, tan²(π/8)]`,
-/// highest degree first: a Chebyshev fit of degree 11 computed with mpmath
-/// (`mpmath.chebyfit`, 50 digits), whose error `2e-19` relative to `atan`
-/// is far below rounding.
-const ATAN_P: [f64; 12] = [
-    0.016285756855221028,
-    -0.034570561981427744,
-    0.04551593220626549,
-    -0.05230454270650244,
-    0.05878928997834775,
-    -0.06666424885738255,
-    0.07692296375032143,
-    -0.09090908753500877,
-    0.11111111105155447,
-    -0.14285714285659828,
-    0.19999999999999804,
-    -0.3333333333333333,
-];
-
 /// `atan2(y, x)` of four lanes (AVX2 + FMA), for finite or zero arguments
 /// (the signed zeros as IEEE / C99 `atan2`: `atan2(±0, +0) = ±0`,
-/// `atan2(±0, −0) = ±π`); NaN in, NaN out.
-///
-/// Method: `t = min/max(|x|, |y|) ∈ [0, 1]` with its residual
-/// `fma(−t, max, min)/max` carried; for `t > tan(π/8)`, `u = (t − 1)/(t + 1)`
-/// (the parts by `two_sum`, the quotient's residual by `fma`) and an offset
-/// π/4; `atan(u + u_lo) = u + u³ P(u²) + u_lo/(1 + u²)`; the octant's offset
-/// (0, π/4, π/2, 3π/4 or π, each as a double-double) and the sign of `u`
-/// chosen by blends, the offset's high part and `u` summed exactly
-/// (`two_sum`) and everything else added before the one final rounding.
-/// Measured against mpmath (40 digits) on 40 000 points (random directions
-/// over magnitudes 1e±30, ratios within 1e-6 of tan(π/8), 1, 1e-8 and 1e8,
-/// uniform ratios in both octants): at most 0.61 ulp, mean 0.21 (glibc's:
-/// correctly rounded); the signed zeros and axes exactly as libm.
+/// `atan2(±0, −0) = ±π`); NaN in, NaN out: [`atan2`] on arrays.
 ///
 /// # Safety
 /// The CPU must support AVX2 and FMA.
@@ -41,101 +10,82 @@ const ATAN_P: [f64; 12] = [
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 pub unsafe fn atan2x4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-    use core::arch::x86_64::*;
-    let r = atan2_pd(_mm256_loadu_pd(y.as_ptr()), _mm256_loadu_pd(x.as_ptr()));
+    use super::lanes::{F64x4, Lanes};
+    let r = atan2(F64x4::load(y.as_ptr()), F64x4::load(x.as_ptr()));
     let mut out = [0.0; 4];
-    _mm256_storeu_pd(out.as_mut_ptr(), r);
+    r.store(out.as_mut_ptr());
     out
 }
 
-/// [`atan2x4`] on registers.
+/// `atan2(y, x)` of every lane, for finite or zero arguments (the signed
+/// zeros as IEEE / C99 `atan2`); NaN in, NaN out.
+///
+/// Method: `t = min/max(|x|, |y|) ∈ [0, 1]` with its residual
+/// `fma(−t, max, min)/max` carried; for `t > tan(π/8)`, `u = (t − 1)/(t + 1)`
+/// (the parts by `two_sum`, the quotient's residual by `fma`) and an offset
+/// π/4; `atan(u + u_lo) = u + u³ P(u²) + u_lo/(1 + u²)` (`P`:
+/// `Lanes::ATAN`); the octant's offset (0, π/4, π/2, 3π/4 or π, each as a
+/// sum of two floats, `Lanes::OCTANTS`) and the sign of `u` chosen by
+/// blends, the offset's high part and `u` summed exactly (`two_sum`) and
+/// everything else added before the one final rounding. Measured against
+/// mpmath (40 digits) on 40 000 points (random directions over magnitudes
+/// 1e±30, ratios within 1e-6 of tan(π/8), 1, 1e-8 and 1e8, uniform ratios
+/// in both octants): float64 at most 0.61 ulp, mean 0.21 (glibc's:
+/// correctly rounded); the signed zeros and axes exactly as libm
+/// (`tests/test_simd_atan2.py`).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub(crate) unsafe fn atan2_pd(
-    y: core::arch::x86_64::__m256d,
-    x: core::arch::x86_64::__m256d,
-) -> core::arch::x86_64::__m256d {
-    use core::arch::x86_64::*;
-    let two_sum = |a: __m256d, b: __m256d| {
-        let s = _mm256_add_pd(a, b);
-        let bb = _mm256_sub_pd(s, a);
-        let e = _mm256_add_pd(_mm256_sub_pd(a, _mm256_sub_pd(s, bb)), _mm256_sub_pd(b, bb));
+pub(crate) fn atan2<V: super::lanes::Lanes>(y: V, x: V) -> V {
+    let c = |v: f64| V::splat(v);
+    let two_sum = |a: V, b: V| {
+        let s = a.add(b);
+        let bb = s.sub(a);
+        let e = a.sub(s.sub(bb)).add(b.sub(bb));
         (s, e)
     };
-    let sign = _mm256_set1_pd(-0.0);
-    let one = _mm256_set1_pd(1.0);
-    let zero = _mm256_setzero_pd();
-    let ax = _mm256_andnot_pd(sign, x);
-    let ay = _mm256_andnot_pd(sign, y);
-    let swap = _mm256_cmp_pd(ay, ax, _CMP_GT_OQ);
-    let hi = _mm256_max_pd(ax, ay);
-    let lo = _mm256_min_pd(ax, ay);
+    let sign = c(-0.0);
+    let one = c(1.0);
+    let zero = c(0.0);
+    let ax = x.abs();
+    let ay = y.abs();
+    let swap = ax.lt(ay);
+    let hi = ax.max(ay);
+    let lo = ax.min(ay);
     // 0/0 (both zero) becomes 0/1: the offsets alone give the signed zeros' results
-    let hi1 = _mm256_blendv_pd(hi, one, _mm256_cmp_pd(hi, zero, _CMP_EQ_OQ));
-    let t = _mm256_div_pd(lo, hi1);
-    let t_lo = _mm256_div_pd(_mm256_fnmadd_pd(t, hi1, lo), hi1);
-    let red = _mm256_cmp_pd(t, _mm256_set1_pd(0.41421356237309503), _CMP_GT_OQ);
-    let (n, ne) = two_sum(t, _mm256_set1_pd(-1.0));
+    let hi1 = hi.blend(one, hi.eq(zero));
+    let t = lo.div(hi1);
+    let t_lo = t.fnma(hi1, lo).div(hi1);
+    let red = c(V::TAN_PI_8).lt(t);
+    let (n, ne) = two_sum(t, c(-1.0));
     let (d, de) = two_sum(t, one);
-    let ur = _mm256_div_pd(n, d);
-    let rr = _mm256_fnmadd_pd(ur, d, n);
-    let ur_lo = _mm256_div_pd(
-        _mm256_fnmadd_pd(
-            ur,
-            _mm256_add_pd(de, t_lo),
-            _mm256_add_pd(rr, _mm256_add_pd(ne, t_lo)),
-        ),
-        d,
-    );
-    let u = _mm256_blendv_pd(t, ur, red);
-    let u_lo = _mm256_blendv_pd(t_lo, ur_lo, red);
-    let s = _mm256_mul_pd(u, u);
-    let mut p = _mm256_set1_pd(ATAN_P[0]);
-    for c in &ATAN_P[1..] {
-        p = _mm256_fmadd_pd(p, s, _mm256_set1_pd(*c));
+    let ur = n.div(d);
+    let rr = ur.fnma(d, n);
+    let ur_lo = ur.fnma(de.add(t_lo), rr.add(ne.add(t_lo))).div(d);
+    let u = t.blend(ur, red);
+    let u_lo = t_lo.blend(ur_lo, red);
+    let s = u.mul(u);
+    let mut p = c(V::ATAN[0]);
+    for &a in &V::ATAN[1..] {
+        p = p.fma(s, c(a));
     }
-    let tail = _mm256_fmadd_pd(
-        _mm256_mul_pd(u, s),
-        p,
-        _mm256_div_pd(u_lo, _mm256_add_pd(one, s)),
-    );
+    let tail = u.mul(s).fma(p, u_lo.div(one.add(s)));
     // the octant: atan2 = off ± atan(u), off ∈ {0, π/4, π/2} for x ≥ 0 and
-    // π − that for x < 0 (the sign bit, so −0 counts as negative)
-    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
-    // (high, low): the double nearest each and the rest (mpmath, 50 digits)
-    const OFF: [(f64, f64); 5] = [
-        (0.0, 0.0),
-        (FRAC_PI_4, 3.061616997868383e-17),
-        (FRAC_PI_2, 6.123233995736766e-17),
-        (2.356194490192345, 9.184850993605148e-17),
-        (PI, 1.2246467991473532e-16),
-    ];
-    let xneg = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
-        _mm256_castpd_si256(_mm256_and_pd(x, sign)),
-        _mm256_castpd_si256(sign),
-    ));
-    let pick = |a: (f64, f64), b: (f64, f64), m: __m256d| {
-        (
-            _mm256_blendv_pd(_mm256_set1_pd(a.0), _mm256_set1_pd(b.0), m),
-            _mm256_blendv_pd(_mm256_set1_pd(a.1), _mm256_set1_pd(b.1), m),
-        )
-    };
-    let blend2 = |a: (__m256d, __m256d), b: (__m256d, __m256d), m: __m256d| {
-        (_mm256_blendv_pd(a.0, b.0, m), _mm256_blendv_pd(a.1, b.1, m))
-    };
-    let pos = blend2(pick(OFF[0], OFF[1], red), pick(OFF[2], OFF[1], red), swap);
-    let neg = blend2(pick(OFF[4], OFF[3], red), pick(OFF[2], OFF[3], red), swap);
-    let (off_hi, off_lo) = blend2(pos, neg, xneg);
+    // π − that for x < 0 (the sign bit, so −0 counts as negative: `x` itself
+    // is the blend mask)
+    let o = V::OCTANTS;
+    let pick =
+        |a: (f64, f64), b: (f64, f64), m: V| (c(a.0).blend(c(b.0), m), c(a.1).blend(c(b.1), m));
+    let blend2 = |a: (V, V), b: (V, V), m: V| (a.0.blend(b.0, m), a.1.blend(b.1, m));
+    let pos = blend2(pick(o[0], o[1], red), pick(o[2], o[1], red), swap);
+    let neg = blend2(pick(o[4], o[3], red), pick(o[2], o[3], red), swap);
+    let (off_hi, off_lo) = blend2(pos, neg, x);
     // atan(u) enters with + unless exactly one of swap, x < 0 holds
-    let sg = _mm256_and_pd(_mm256_xor_pd(swap, xneg), sign);
-    let (sh, se) = two_sum(off_hi, _mm256_xor_pd(u, sg));
-    let r = _mm256_add_pd(
-        sh,
-        _mm256_add_pd(se, _mm256_add_pd(_mm256_xor_pd(tail, sg), off_lo)),
-    );
-    let r = _mm256_or_pd(r, _mm256_and_pd(y, sign));
+    let sg = swap.xor(x).and(sign);
+    let (sh, se) = two_sum(off_hi, u.xor(sg));
+    let r = sh.add(se.add(tail.xor(sg).add(off_lo)));
+    let r = r.or(y.and(sign));
     // a NaN argument gives NaN (max/min above would drop it)
-    _mm256_blendv_pd(r, _mm256_add_pd(x, y), _mm256_cmp_pd(x, y, _CMP_UNORD_Q))
+    r.blend(x.add(y), x.unord(y))
 }
 
 /// `(sin x, cos x, ok)` of every lane; `ok` is false where `|x|` is beyond
@@ -276,7 +226,7 @@ mod tests {
 pub fn sincos_each<T: crate::real::Real>(x: &[T]) -> Option<Vec<(T, T, bool)>> {
     #[cfg(target_arch = "x86_64")]
     {
-        use super::lanes::{F64x4, Lanes};
+        use super::lanes::{F32x8, F64x4, Lanes};
         use crate::real::Real;
         #[target_feature(enable = "avx2,fma")]
         unsafe fn run<V: Lanes>(x: &[V::S]) -> Vec<(V::S, V::S, bool)> {
@@ -293,15 +243,64 @@ pub fn sincos_each<T: crate::real::Real>(x: &[T]) -> Option<Vec<(T, T, bool)>> {
             }
             r
         }
-        if let Some((xf, _)) = super::same_type::<T, f64>(x, &mut []) {
-            if super::has_avx2_fma() {
+        fn back<T: Real, U: Real>(r: Vec<(U, U, bool)>) -> Vec<(T, T, bool)> {
+            let re = |v: U| T::from_f64(v.to_f64());
+            r.into_iter().map(|(s, c, o)| (re(s), re(c), o)).collect()
+        }
+        if super::has_avx2_fma() {
+            if let Some((xf, _)) = super::same_type::<T, f64>(x, &mut []) {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                let r = unsafe { run::<F64x4>(xf) };
-                let re = |v: f64| T::from_f64(v);
-                return Some(r.into_iter().map(|(s, c, o)| (re(s), re(c), o)).collect());
+                return Some(back(unsafe { run::<F64x4>(xf) }));
+            }
+            if let Some((xf, _)) = super::same_type::<T, f32>(x, &mut []) {
+                // SAFETY: likewise.
+                return Some(back(unsafe { run::<F32x8>(xf) }));
             }
         }
     }
     let _ = x;
+    None
+}
+
+/// [`atan2`] of every pair `(y[i], x[i])` (padded to whole blocks); `None`
+/// without AVX2 and FMA. A test hook, like [`sincos_each`].
+pub fn atan2_each<T: crate::real::Real>(y: &[T], x: &[T]) -> Option<Vec<T>> {
+    assert_eq!(y.len(), x.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        use super::lanes::{F32x8, F64x4, Lanes};
+        use crate::real::Real;
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn run<V: Lanes>(y: &[V::S], x: &[V::S]) -> Vec<V::S> {
+            let mut r = Vec::with_capacity(x.len());
+            for (yc, xc) in y.chunks(V::N).zip(x.chunks(V::N)) {
+                let (mut yb, mut xb, mut o) = ([V::S::ONE; 8], [V::S::ONE; 8], [V::S::ZERO; 8]);
+                yb[..yc.len()].copy_from_slice(yc);
+                xb[..xc.len()].copy_from_slice(xc);
+                atan2(V::load(yb.as_ptr()), V::load(xb.as_ptr())).store(o.as_mut_ptr());
+                r.extend_from_slice(&o[..yc.len()]);
+            }
+            r
+        }
+        let back = |r: Vec<f64>| r.into_iter().map(T::from_f64).collect();
+        if super::has_avx2_fma() {
+            if let (Some((yf, _)), Some((xf, _))) = (
+                super::same_type::<T, f64>(y, &mut []),
+                super::same_type::<T, f64>(x, &mut []),
+            ) {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return Some(back(unsafe { run::<F64x4>(yf, xf) }));
+            }
+            if let (Some((yf, _)), Some((xf, _))) = (
+                super::same_type::<T, f32>(y, &mut []),
+                super::same_type::<T, f32>(x, &mut []),
+            ) {
+                // SAFETY: likewise.
+                let r = unsafe { run::<F32x8>(yf, xf) };
+                return Some(back(r.into_iter().map(f64::from).collect()));
+            }
+        }
+    }
+    let _ = (y, x);
     None
 }

@@ -20,7 +20,7 @@ pub mod so3;
 
 #[cfg(target_arch = "x86_64")]
 pub use math::atan2x4;
-pub use math::sincos_each;
+pub use math::{atan2_each, sincos_each};
 
 /// Whether the CPU has AVX2 and FMA (detected once, then cached).
 #[cfg(target_arch = "x86_64")]
@@ -90,10 +90,6 @@ fn mat3_apply_sse_f32(
     slow: &dyn Fn(&[f32; 3]) -> [f32; 3],
 ) -> usize {
     use core::arch::x86_64::*;
-    // _MM_SHUFFLE(d, c, b, a): lanes [a, b] of the first operand, [c, d] of the second
-    const fn sh(a: i32, b: i32, c: i32, d: i32) -> i32 {
-        (d << 6) | (c << 4) | (b << 2) | a
-    }
     let n4 = p.len() / 12;
     // SAFETY: SSE is always available on x86-64; the loads and stores stay
     // within the first 12·n4 entries of `p` and `out`.
@@ -102,20 +98,7 @@ fn mat3_apply_sse_f32(
         let tt: Option<[__m128; 3]> = t.map(|t| t.map(|v| _mm_set1_ps(v)));
         let zero = _mm_setzero_ps();
         for k in 0..n4 {
-            let src = p.as_ptr().add(12 * k);
-            // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
-            let a = _mm_loadu_ps(src);
-            let b = _mm_loadu_ps(src.add(4));
-            let c = _mm_loadu_ps(src.add(8));
-            let x1 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(a, a); // [x0 · x1 ·]
-            let x2 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(b, c); // [x2 · x3 ·]
-            let x = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(x1, x2);
-            let y1 = _mm_shuffle_ps::<{ sh(1, 1, 0, 0) }>(a, b); // [y0 · y1 ·]
-            let y2 = _mm_shuffle_ps::<{ sh(3, 3, 2, 2) }>(b, c); // [y2 · y3 ·]
-            let y = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(y1, y2);
-            let z1 = _mm_shuffle_ps::<{ sh(2, 2, 1, 1) }>(a, b); // [z0 · z1 ·]
-            let z2 = _mm_shuffle_ps::<{ sh(0, 0, 3, 3) }>(c, c); // [z2 · z3 ·]
-            let z = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(z1, z2);
+            let [x, y, z] = lanes::load3_ps(p.as_ptr().add(12 * k));
             let row = |r: usize| {
                 _mm_add_ps(
                     _mm_add_ps(_mm_mul_ps(mm[r][0], x), _mm_mul_ps(mm[r][1], y)),
@@ -135,19 +118,7 @@ fn mat3_apply_sse_f32(
                 oy = _mm_add_ps(oy, tt[1]);
                 oz = _mm_add_ps(oz, tt[2]);
             }
-            let lo = _mm_unpacklo_ps(ox, oy); // [x0 y0 x1 y1]
-            let hi = _mm_unpackhi_ps(ox, oy); // [x2 y2 x3 y3]
-            let zx = _mm_shuffle_ps::<{ sh(0, 0, 1, 1) }>(oz, ox); // [z0 · x1 ·]
-            let a2 = _mm_shuffle_ps::<{ sh(0, 1, 0, 2) }>(lo, zx);
-            let yz = _mm_shuffle_ps::<{ sh(1, 1, 1, 1) }>(oy, oz); // [y1 · z1 ·]
-            let b2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 1) }>(yz, hi);
-            let zx3 = _mm_shuffle_ps::<{ sh(2, 2, 3, 3) }>(oz, ox); // [z2 · x3 ·]
-            let yz3 = _mm_shuffle_ps::<{ sh(3, 3, 3, 3) }>(oy, oz); // [y3 · z3 ·]
-            let c2 = _mm_shuffle_ps::<{ sh(0, 2, 0, 2) }>(zx3, yz3);
-            let dst = out.as_mut_ptr().add(12 * k);
-            _mm_storeu_ps(dst, a2);
-            _mm_storeu_ps(dst.add(4), b2);
-            _mm_storeu_ps(dst.add(8), c2);
+            lanes::store3_ps([ox, oy, oz], out.as_mut_ptr().add(12 * k));
         }
     }
     4 * n4

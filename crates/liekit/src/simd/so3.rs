@@ -17,19 +17,23 @@
 use crate::real::Real;
 
 #[cfg(target_arch = "x86_64")]
-use super::lanes::{F64x4, Lanes};
+use super::lanes::{F32x8, F64x4, Lanes};
 
 /// `Exp` of `n` rotation vectors `w` (`3n` values) into `n` quaternions
 /// `out` (`4n`): [`crate::so3::exp`] of each, vectorized where the CPU has
-/// AVX2 and FMA (float64 for now), else that function's loop.
+/// AVX2 and FMA (four float64 or eight float32 lanes), else that function's loop.
 pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) {
     assert_eq!(w.len() / 3, out.len() / 4);
     #[cfg(target_arch = "x86_64")]
     {
-        if let Some((wf, of)) = super::same_type::<T, f64>(w, out) {
-            if super::has_avx2_fma() {
+        if super::has_avx2_fma() {
+            if let Some((wf, of)) = super::same_type::<T, f64>(w, out) {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
                 return unsafe { exp_avx2::<F64x4>(wf, of) };
+            }
+            if let Some((wf, of)) = super::same_type::<T, f32>(w, out) {
+                // SAFETY: likewise.
+                return unsafe { exp_avx2::<F32x8>(wf, of) };
             }
         }
     }
@@ -45,10 +49,14 @@ pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
     assert_eq!(q.len() / 4, out.len() / 3);
     #[cfg(target_arch = "x86_64")]
     {
-        if let Some((qf, of)) = super::same_type::<T, f64>(q, out) {
-            if super::has_avx2_fma() {
+        if super::has_avx2_fma() {
+            if let Some((qf, of)) = super::same_type::<T, f64>(q, out) {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { log_avx2_f64(qf, of) };
+                return unsafe { log_avx2::<F64x4>(qf, of) };
+            }
+            if let Some((qf, of)) = super::same_type::<T, f32>(q, out) {
+                // SAFETY: likewise.
+                return unsafe { log_avx2::<F32x8>(qf, of) };
             }
         }
     }
@@ -135,30 +143,32 @@ unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) {
     });
 }
 
-/// [`log_many`] in float64 blocks of four.
+/// [`log_many`] in blocks; lanes outside the block's range by [`crate::so3::log`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn log_avx2_f64(q: &[f64], out: &mut [f64]) {
-    let c = F64x4::splat;
-    blocks::<F64x4>(q, 4, out, 3, 0.0, |pi, po| {
-        let [x, y, z, w] = F64x4::load4(pi);
+unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
+    let c = |v: V::S| V::splat(v.to_f64());
+    let one = V::S::ONE;
+    blocks::<V>(q, 4, out, 3, V::S::ZERO, |pi, po| {
+        let [x, y, z, w] = V::load4(pi);
         let (s, fast) = sum_sq([x, y, z]);
         let n = s.sqrt();
         let aw = w.abs();
         // `series::atan_ratio(n, |w|)`, both branches
-        let ser = n.lt(c(f64::EPS_POW_QUARTER * 0.5));
-        let inv_w = c(1.0).div(aw);
+        let ser = n.lt(c(V::S::EPS_POW_QUARTER * V::S::HALF));
+        let inv_w = c(one).div(aw);
         let xx = n.mul(inv_w);
-        let f_ser = c(2.0)
+        let third = c(V::S::from_f64(1.0 / 3.0));
+        let f_ser = c(V::S::TWO)
             .mul(inv_w)
-            .mul(c(1.0).sub(xx.mul(xx).mul(c(1.0 / 3.0))));
-        let at = F64x4(super::math::atan2_pd(n.0, aw.0));
-        let f = c(2.0).mul(at).div(n).blend(f_ser, ser);
-        let f = f.blend(f.xor(c(-0.0)), w.lt(c(0.0)));
-        F64x4::store3([f.mul(x), f.mul(y), f.mul(z)], po);
+            .mul(c(one).sub(xx.mul(xx).mul(third)));
+        let at = super::math::atan2(n, aw);
+        let f = c(V::S::TWO).mul(at).div(n).blend(f_ser, ser);
+        let f = f.blend(f.xor(V::splat(-0.0)), w.lt(c(V::S::ZERO)));
+        V::store3([f.mul(x), f.mul(y), f.mul(z)], po);
         if !fast.all() {
             let bad = !fast.bits();
-            for l in 0..4 {
+            for l in 0..V::N {
                 if bad & (1 << l) != 0 {
                     let e = core::slice::from_raw_parts(pi.add(4 * l), 4);
                     let r = crate::so3::log(e.try_into().unwrap());
