@@ -449,17 +449,19 @@ fn so3_from_euler<'py>(
         let out = new_out::<T>(py, inp.batch, &[4])?;
         let o = out_slice(&out);
         let data = inp.data();
-        // the finiteness check runs inside the (parallel) pass, not before it
+        // the finiteness check runs inside the (parallel) pass, not before
+        // it; the first bad element is looked for only when there is one
+        let finite = std::sync::atomic::AtomicBool::new(true);
         run(py, inp.len(), || {
-            batch::try_map::<T, 3, 4>(data, o, |a| {
-                if a.iter().all(|x| x.is_finite()) {
-                    Ok(euler::to_quat(&s, a))
-                } else {
-                    Err("has a NaN or infinite entry")
+            batch::map_blocks::<T, false>(data, 3, o, 4, |a, q| {
+                if !liekit::simd::euler::to_quat_many(&s, a, q) {
+                    finite.store(false, std::sync::atomic::Ordering::Relaxed);
                 }
             })
-        })
-        .map_err(|e| bad("angles", inp.batch, e))?;
+        });
+        if !finite.into_inner() {
+            check_finite("angles", &inp, 3)?;
+        }
         Ok(freeze(out))
     })
 }

@@ -122,14 +122,17 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
     finite: Option<&str>,
     f: impl Fn(&A) -> O + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    // (`f` cannot tell whether its inputs were finite: `false` has them checked)
     un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
-        batch::map_arrays::<T, A, O, W>(data, o, f)
+        batch::map_arrays::<T, A, O, W>(data, o, f);
+        false
     })
 }
 
 /// [`un`] for a kernel over ranges of elements: `f(inputs, outputs)` on
 /// contiguous ranges (`tail`'s and `out_tail`'s sizes per element), e.g. a
-/// vectorized [`LieGroup::exp_many`].
+/// vectorized [`LieGroup::exp_many`]; `f` returns whether its inputs were
+/// all finite, so that the check for `finite` costs no pass of its own.
 #[allow(clippy::too_many_arguments)]
 fn un_blocks<'py, T: Float>(
     py: Python<'py>,
@@ -139,15 +142,26 @@ fn un_blocks<'py, T: Float>(
     out_tail: &[usize],
     out: Option<&Bound<'py, PyAny>>,
     finite: Option<&str>,
-    f: impl Fn(&[T], &mut [T]) + Sync + Send,
+    f: impl Fn(&[T], &mut [T]) -> bool + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let (la, lo) = (tail.iter().product(), out_tail.iter().product());
     un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
-        batch::map_blocks::<T, false>(data, la, o, lo, f)
+        let all = std::sync::atomic::AtomicBool::new(true);
+        batch::map_blocks::<T, false>(data, la, o, lo, |i, oc| {
+            if !f(i, oc) {
+                all.store(false, std::sync::atomic::Ordering::Relaxed);
+            }
+        });
+        all.into_inner()
     })
 }
 
-/// The input checks and output of [`un`] and [`un_blocks`] around `body(inputs, outputs)`.
+/// The input checks and output of [`un`] and [`un_blocks`] around
+/// `body(inputs, outputs)`, which returns whether the inputs were all
+/// finite: with `finite` (the name of the inputs for the error), a
+/// non-finite input is an error naming the first one, found after the
+/// pass (before it when writing into the caller's `out`, which then stays
+/// untouched).
 #[allow(clippy::too_many_arguments)]
 fn un_with<'py, T: Float>(
     py: Python<'py>,
@@ -157,16 +171,21 @@ fn un_with<'py, T: Float>(
     out_tail: &[usize],
     out: Option<&Bound<'py, PyAny>>,
     finite: Option<&str>,
-    body: impl FnOnce(&[T], &mut [T]) + Send,
+    body: impl FnOnce(&[T], &mut [T]) -> bool + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let inp = Input::<T>::new(x, name, tail)?;
-    if let Some(what) = finite {
-        crate::check_finite(what, &inp, tail.iter().product())?;
+    let width = tail.iter().product();
+    if let (Some(what), Some(_)) = (finite, out) {
+        crate::check_finite(what, &inp, width)?;
     }
     let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
     let o = out_slice(&out);
     let data = inp.data();
-    run(py, inp.len(), || body(data, o));
+    if !run(py, inp.len(), || body(data, o)) {
+        if let Some(what) = finite {
+            crate::check_finite(what, &inp, width)?;
+        }
+    }
     Ok(out)
 }
 
@@ -528,8 +547,11 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un_blocks::<G::Scalar>(py, x, names(gid).0, &z.p, &z.d, out, None, G::log_many)
-        .map(|a| a.into_any())
+    un_blocks::<G::Scalar>(py, x, names(gid).0, &z.p, &z.d, out, None, |a, o| {
+        G::log_many(a, o);
+        true
+    })
+    .map(|a| a.into_any())
 }
 
 fn inverse_k<'py, G: LieGroup>(py: Python<'py>, gid: u8, x: &Bound<'py, PyAny>) -> Out<'py>

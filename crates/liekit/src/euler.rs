@@ -43,7 +43,7 @@ pub struct EulerSeq {
     pub extrinsic: bool,
     /// Which two triple products of half-angle sines and cosines make up each
     /// quaternion component of [`to_quat`], derived once from the sequence.
-    terms: Terms,
+    pub(crate) terms: Terms,
 }
 
 /// For each quaternion component `x, y, z, w`: the two triple products whose

@@ -107,12 +107,13 @@ pub trait LieGroup: Copy + Sized {
     /// (`tau.len() = DOF · n`) into their parameters (`out.len() = PARAMS ·
     /// n`). SO(3) runs a vectorized kernel ([`crate::simd::so3::exp_many`]),
     /// whose bits can differ from `exp`'s in the last place; the default is
-    /// the loop.
-    fn exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) {
+    /// the loop. Returns whether every entry of `tau` was finite.
+    fn exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
         let (d, p) = (Self::DOF, Self::PARAMS);
         for (t, o) in tau.chunks_exact(d).zip(out.chunks_exact_mut(p)) {
             o.copy_from_slice(Self::exp(Self::Tangent::from_slice(t)).params().as_ref());
         }
+        crate::batch::first_non_finite(tau, d).is_none()
     }
     /// [`exp`](LieGroup::exp) of one tangent as [`exp_many`](LieGroup::exp_many)
     /// computes it: the bits a batch gives that element.

@@ -394,7 +394,7 @@ impl<T: Real> LieGroup for So3<T> {
     fn log(&self) -> [T; 3] {
         log(&self.q)
     }
-    fn exp_many(tau: &[T], out: &mut [T]) {
+    fn exp_many(tau: &[T], out: &mut [T]) -> bool {
         crate::simd::so3::exp_many(tau, out)
     }
     fn log_many(x: &[T], out: &mut [T]) {

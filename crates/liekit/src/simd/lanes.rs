@@ -490,7 +490,7 @@ pub(crate) unsafe fn store3_ps([ox, oy, oz]: [__m128; 3], p: *mut f32) {
 
 /// The 4 × 4 transposition of float32 rows `r`.
 #[inline(always)]
-unsafe fn transpose4_ps(r: [__m128; 4]) -> [__m128; 4] {
+pub(crate) unsafe fn transpose4_ps(r: [__m128; 4]) -> [__m128; 4] {
     let t0 = _mm_unpacklo_ps(r[0], r[1]); // [a0 b0 a1 b1]
     let t1 = _mm_unpackhi_ps(r[0], r[1]); // [a2 b2 a3 b3]
     let t2 = _mm_unpacklo_ps(r[2], r[3]); // [c0 d0 c1 d1]

@@ -13,6 +13,7 @@
 
 use crate::real::Real;
 
+pub mod euler;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 mod math;
@@ -21,6 +22,33 @@ pub mod so3;
 #[cfg(target_arch = "x86_64")]
 pub use math::atan2x4;
 pub use math::{atan2_each, sincos_each};
+
+/// Runs `block(input, output)` on every full block of `n` elements (`a`
+/// input and `b` output values each), then on the rest padded with `pad`
+/// (an input every lane takes without falling back). `n · max(a, b) ≤ 32`.
+#[inline(always)]
+pub(crate) unsafe fn blocks<S: Copy>(
+    n: usize,
+    inp: &[S],
+    a: usize,
+    out: &mut [S],
+    b: usize,
+    pad: S,
+    mut block: impl FnMut(*const S, *mut S),
+) {
+    let full = inp.len() / a / n;
+    for k in 0..full {
+        block(inp.as_ptr().add(k * n * a), out.as_mut_ptr().add(k * n * b));
+    }
+    let rest = inp.len() / a - full * n;
+    if rest > 0 {
+        let mut i = [pad; 32];
+        let mut o = [pad; 32];
+        i[..rest * a].copy_from_slice(&inp[full * n * a..]);
+        block(i.as_ptr(), o.as_mut_ptr());
+        out[full * n * b..].copy_from_slice(&o[..rest * b]);
+    }
+}
 
 /// Whether the CPU has AVX2 and FMA (detected once, then cached).
 #[cfg(target_arch = "x86_64")]

@@ -21,8 +21,9 @@ use super::lanes::{F32x8, F64x4, Lanes};
 
 /// `Exp` of `n` rotation vectors `w` (`3n` values) into `n` quaternions
 /// `out` (`4n`): [`crate::so3::exp`] of each, vectorized where the CPU has
-/// AVX2 and FMA (four float64 or eight float32 lanes), else that function's loop.
-pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) {
+/// AVX2 and FMA (four float64 or eight float32 lanes), else that function's
+/// loop. Returns whether every entry of `w` was finite.
+pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) -> bool {
     assert_eq!(w.len() / 3, out.len() / 4);
     #[cfg(target_arch = "x86_64")]
     {
@@ -40,6 +41,7 @@ pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) {
     for (x, o) in w.chunks_exact(3).zip(out.chunks_exact_mut(4)) {
         o.copy_from_slice(&crate::so3::exp(x.try_into().unwrap()));
     }
+    crate::batch::first_non_finite(w, 3).is_none()
 }
 
 /// `Log` of `n` unit quaternions `q` (`4n` values) into `n` rotation
@@ -65,34 +67,6 @@ pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
     }
 }
 
-/// Runs `block(input, output)` on every full block of `V::N` elements
-/// (`a` input and `b` output values each), then on the rest padded with
-/// `pad` (an input every lane takes without falling back).
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-unsafe fn blocks<V: Lanes>(
-    inp: &[V::S],
-    a: usize,
-    out: &mut [V::S],
-    b: usize,
-    pad: V::S,
-    block: impl Fn(*const V::S, *mut V::S),
-) {
-    let n = V::N;
-    let full = inp.len() / a / n;
-    for k in 0..full {
-        block(inp.as_ptr().add(k * n * a), out.as_mut_ptr().add(k * n * b));
-    }
-    let rest = inp.len() / a - full * n;
-    if rest > 0 {
-        let mut i = [pad; 32];
-        let mut o = [pad; 32];
-        i[..rest * a].copy_from_slice(&inp[full * n * a..]);
-        block(i.as_ptr(), o.as_mut_ptr());
-        out[full * n * b..].copy_from_slice(&o[..rest * b]);
-    }
-}
-
 /// `x² + y² + z²` summed left to right, as [`crate::real::norm`] does, and
 /// whether `norm` would return its square root as is (the sum neither
 /// overflowed nor lost bits to underflow, or is zero).
@@ -111,10 +85,11 @@ fn sum_sq<V: Lanes>([x, y, z]: [V; 3]) -> (V, V) {
 /// [`exp_many`] in blocks; lanes outside the block's range by [`crate::so3::exp`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) {
+unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) -> bool {
     let c = |v: V::S| V::splat(v.to_f64());
     let eps4 = V::S::EPS_POW_QUARTER;
-    blocks::<V>(w, 3, out, 4, V::S::ZERO, |pi, po| {
+    let mut finite = true;
+    super::blocks(V::N, w, 3, out, 4, V::S::ZERO, |pi, po| {
         let v = V::load3(pi);
         let (s, fast) = sum_sq(v);
         let theta = s.sqrt();
@@ -134,13 +109,17 @@ unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) {
             let bad = !good.bits();
             for l in 0..V::N {
                 if bad & (1 << l) != 0 {
-                    let x = core::slice::from_raw_parts(pi.add(3 * l), 3);
-                    let q = crate::so3::exp(x.try_into().unwrap());
+                    let x: &[V::S; 3] = core::slice::from_raw_parts(pi.add(3 * l), 3)
+                        .try_into()
+                        .unwrap();
+                    finite &= x.iter().all(|v| v.is_finite());
+                    let q = crate::so3::exp(x);
                     core::ptr::copy_nonoverlapping(q.as_ptr(), po.add(4 * l), 4);
                 }
             }
         }
     });
+    finite
 }
 
 /// [`log_many`] in blocks; lanes outside the block's range by [`crate::so3::log`].
@@ -149,7 +128,7 @@ unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) {
 unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
     let c = |v: V::S| V::splat(v.to_f64());
     let one = V::S::ONE;
-    blocks::<V>(q, 4, out, 3, V::S::ZERO, |pi, po| {
+    super::blocks(V::N, q, 4, out, 3, V::S::ZERO, |pi, po| {
         let [x, y, z, w] = V::load4(pi);
         let (s, fast) = sum_sq([x, y, z]);
         let n = s.sqrt();
