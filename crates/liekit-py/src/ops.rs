@@ -752,7 +752,21 @@ where
             |m| Ok(G::from_matrix_unchecked(m)),
         )
     } else {
-        construct::<G, G::Matrix>(py, m, "matrices", "matrix", &z.mm, G::from_matrix)
+        let inp = Input::<G::Scalar>::new(m, "matrices", &z.mm)?;
+        let out = new_out::<G::Scalar>(py, inp.batch, &[G::PARAMS])?;
+        let o = out_slice(&out);
+        let data = inp.data();
+        run(py, inp.len(), || {
+            batch::try_map_blocks::<G::Scalar, true>(
+                data,
+                G::Matrix::LEN,
+                o,
+                G::PARAMS,
+                G::from_matrix_many,
+            )
+        })
+        .map_err(|e| bad("matrix", inp.batch, e))?;
+        Ok(freeze(out))
     }
 }
 

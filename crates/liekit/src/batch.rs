@@ -616,6 +616,39 @@ pub fn map_blocks<T: Real, const W: bool>(
     );
 }
 
+/// [`map_blocks`] for kernels that can fail: `f` returns the first bad
+/// element of its range (its index in the range, and why); the first bad
+/// element of the whole batch is returned.
+#[inline(always)]
+pub fn try_map_blocks<T: Real, const W: bool>(
+    inp: &[T],
+    la: usize,
+    out: &mut [T],
+    lo: usize,
+    f: impl Fn(&[T], &mut [T]) -> Result<(), (usize, &'static str)> + Sync,
+) -> Result<(), BadElement> {
+    assert_eq!(inp.len() / la, out.len() / lo);
+    let first = std::sync::Mutex::new(None::<BadElement>);
+    for_ranges::<T, W>(
+        out,
+        lo,
+        #[inline(always)]
+        |start, o| {
+            if let Err((k, reason)) = f(&inp[start * la..start * la + o.len() / lo * la], o) {
+                let index = start + k;
+                let mut g = first.lock().unwrap();
+                if g.as_ref().is_none_or(|e| e.index > index) {
+                    *g = Some(BadElement { index, reason });
+                }
+            }
+        },
+    );
+    match first.into_inner().unwrap() {
+        None => Ok(()),
+        Some(e) => Err(e),
+    }
+}
+
 /// Like [`map`], with a flag per element: `f` returns the element's output and
 /// its flag, written to `flags[i]` (`flags` holds one entry per element).
 /// `cost`: the element's cost relative to a cheap kernel's (see [`task_len_cost`]).
@@ -687,33 +720,21 @@ pub fn try_map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
     f: impl Fn(&A) -> Result<O, &'static str> + Sync,
 ) -> Result<(), BadElement> {
     let (la, lo) = (A::LEN, O::LEN);
-    assert_eq!(inp.len() / la, out.len() / lo);
-    let first = std::sync::Mutex::new(None::<BadElement>);
-    for_ranges::<T, W>(
+    try_map_blocks::<T, W>(
+        inp,
+        la,
         out,
         lo,
         #[inline(always)]
-        |start, o| {
-            let i = &inp[start * la..start * la + o.len() / lo * la];
+        |i, o| {
             for (k, (x, oc)) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)).enumerate() {
-                match f(A::from_slice(x)) {
-                    Ok(v) => v.write_to(oc),
-                    Err(reason) => {
-                        let index = start + k;
-                        let mut g = first.lock().unwrap();
-                        if g.as_ref().is_none_or(|e| e.index > index) {
-                            *g = Some(BadElement { index, reason });
-                        }
-                        return;
-                    }
-                }
+                f(A::from_slice(x))
+                    .map_err(|reason| (k, reason))?
+                    .write_to(oc);
             }
+            Ok(())
         },
-    );
-    match first.into_inner().unwrap() {
-        None => Ok(()),
-        Some(e) => Err(e),
-    }
+    )
 }
 
 // ------------------------------------------------ several outputs per element

@@ -186,6 +186,22 @@ pub trait LieGroup: Copy + Sized {
     fn from_matrix(m: &Self::Matrix) -> Result<Self, &'static str>;
     /// From a matrix known to be on the group (no checks, no projection).
     fn from_matrix_unchecked(m: &Self::Matrix) -> Self;
+    /// [`from_matrix`](LieGroup::from_matrix) of many matrices stored one
+    /// after the other into their parameters, stopping at the first error
+    /// (its index among them, and why). SO(3) runs a vectorized kernel
+    /// ([`crate::simd::so3::from_matrix_many`], the same bits); the default
+    /// is the loop.
+    fn from_matrix_many(
+        m: &[Self::Scalar],
+        out: &mut [Self::Scalar],
+    ) -> Result<(), (usize, &'static str)> {
+        let (d, p) = (Self::Matrix::LEN, Self::PARAMS);
+        for (k, (x, o)) in m.chunks_exact(d).zip(out.chunks_exact_mut(p)).enumerate() {
+            let g = Self::from_matrix(Self::Matrix::from_slice(x)).map_err(|e| (k, e))?;
+            o.copy_from_slice(g.params().as_ref());
+        }
+        Ok(())
+    }
     /// The Lie algebra matrix of a tangent vector (`τ^∧`).
     fn hat(tau: &Self::Tangent) -> Self::Matrix;
     /// The coordinates of a Lie algebra matrix (`W^∨`, the inverse of [`hat`](LieGroup::hat)).

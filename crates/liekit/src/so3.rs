@@ -394,6 +394,9 @@ impl<T: Real> LieGroup for So3<T> {
     fn log(&self) -> [T; 3] {
         log(&self.q)
     }
+    fn from_matrix_many(m: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
+        crate::simd::so3::from_matrix_many(m, out)
+    }
     fn exp_many(tau: &[T], out: &mut [T]) -> bool {
         crate::simd::so3::exp_many(tau, out)
     }

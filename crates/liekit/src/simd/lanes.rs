@@ -46,6 +46,11 @@ pub(crate) trait Lanes: Copy {
     /// # Safety
     /// `p` must point at `N` writable values.
     unsafe fn store(self, p: *mut Self::S);
+    /// Lane `l` from `p[l · stride]`.
+    ///
+    /// # Safety
+    /// Those `N` values must be readable.
+    unsafe fn load_strided(p: *const Self::S, stride: usize) -> Self;
     /// `N` elements of 3 interleaved values each (`[x0 y0 z0 x1 …]`) as
     /// `[x, y, z]`.
     ///
@@ -235,6 +240,10 @@ impl Lanes for F64x4 {
         _mm256_storeu_pd(p, self.0)
     }
     #[inline(always)]
+    unsafe fn load_strided(p: *const f64, k: usize) -> Self {
+        F64x4(_mm256_set_pd(*p.add(3 * k), *p.add(2 * k), *p.add(k), *p))
+    }
+    #[inline(always)]
     unsafe fn load3(p: *const f64) -> [Self; 3] {
         // a = [x0 y0 z0 x1], b = [y1 z1 x2 y2], c = [z2 x3 y3 z3]
         let a = _mm256_loadu_pd(p);
@@ -378,6 +387,20 @@ impl Lanes for F32x8 {
     #[inline(always)]
     unsafe fn store(self, p: *mut f32) {
         _mm256_storeu_ps(p, self.0)
+    }
+    #[inline(always)]
+    unsafe fn load_strided(p: *const f32, k: usize) -> Self {
+        let v = |i: usize| *p.add(i * k);
+        F32x8(_mm256_set_ps(
+            v(7),
+            v(6),
+            v(5),
+            v(4),
+            v(3),
+            v(2),
+            v(1),
+            v(0),
+        ))
     }
     #[inline(always)]
     unsafe fn load3(p: *const f32) -> [Self; 3] {

@@ -157,3 +157,201 @@ unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
         }
     });
 }
+
+/// [`crate::so3::So3::from_matrix_checked`] of `n` row-major 3×3 matrices
+/// (`9n` values) into `n` quaternions (`4n`), stopping at the first invalid
+/// matrix (its index, and why). Vectorized like [`exp_many`], with the bits
+/// of the element-wise function: the same operations in the same order (the
+/// checks, the Shepperd column, one power step, the normalization; all
+/// plain IEEE operations), the branches by blends; a matrix that is invalid
+/// or not orthogonal to rounding (which the element-wise function iterates
+/// on) is left to that function.
+pub fn from_matrix_many<T: Real>(m: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
+    assert_eq!(m.len() / 9, out.len() / 4);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if super::has_avx2_fma() {
+            if let Some((mf, of)) = super::same_type::<T, f64>(m, out) {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { from_matrix_avx2::<F64x4>(mf, of) };
+            }
+            if let Some((mf, of)) = super::same_type::<T, f32>(m, out) {
+                // SAFETY: likewise.
+                return unsafe { from_matrix_avx2::<F32x8>(mf, of) };
+            }
+        }
+    }
+    from_matrix_each(m, out, 0)
+}
+
+/// The element-wise loop of [`from_matrix_many`]; error indices offset by `base`.
+fn from_matrix_each<T: Real>(
+    m: &[T],
+    out: &mut [T],
+    base: usize,
+) -> Result<(), (usize, &'static str)> {
+    for (k, (x, o)) in m.chunks_exact(9).zip(out.chunks_exact_mut(4)).enumerate() {
+        let r = crate::so3::So3::from_matrix_checked(&[
+            [x[0], x[1], x[2]],
+            [x[3], x[4], x[5]],
+            [x[6], x[7], x[8]],
+        ]);
+        o.copy_from_slice(&crate::lie::LieGroup::params(
+            &r.map_err(|e| (base + k, e))?,
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn from_matrix_avx2<V: Lanes>(
+    m: &[V::S],
+    out: &mut [V::S],
+) -> Result<(), (usize, &'static str)> {
+    let c = |v: V::S| V::splat(v.to_f64());
+    let one = c(V::S::ONE);
+    let tol = c(V::S::from_f64(16.0) * V::S::EPSILON);
+    let n = V::N;
+    let full = m.len() / 9 / n;
+    for b in 0..full {
+        let p = m.as_ptr().add(9 * n * b);
+        let mut a = [c(V::S::ZERO); 9];
+        for (k, v) in a.iter_mut().enumerate() {
+            *v = V::load_strided(p.add(k), 9);
+        }
+        let e = |r: usize, col: usize| a[3 * r + col];
+        let zero = c(V::S::ZERO);
+        // finite ⇔ v − v = 0
+        let mut ok = a[0].sub(a[0]).eq(zero);
+        for v in &a[1..] {
+            ok = ok.and(v.sub(*v).eq(zero));
+        }
+        // `quat::orthogonality_error` ≤ 16 EPSILON, entry by entry
+        for i in 0..3 {
+            for j in i..3 {
+                let mut s = e(0, i)
+                    .mul(e(0, j))
+                    .add(e(1, i).mul(e(1, j)))
+                    .add(e(2, i).mul(e(2, j)));
+                if i == j {
+                    s = s.sub(one);
+                }
+                ok = ok.and(s.abs().le(tol));
+            }
+        }
+        // `quat::det3` > 0
+        let det = e(0, 0)
+            .mul(e(1, 1).mul(e(2, 2)).sub(e(1, 2).mul(e(2, 1))))
+            .sub(e(0, 1).mul(e(1, 0).mul(e(2, 2)).sub(e(1, 2).mul(e(2, 0)))))
+            .add(e(0, 2).mul(e(1, 0).mul(e(2, 1)).sub(e(1, 1).mul(e(2, 0)))));
+        ok = ok.and(zero.lt(det));
+        // `quat::pivot_matrix`
+        let (m00, m11, m22) = (e(0, 0), e(1, 1), e(2, 2));
+        let xx = one.add(m00).sub(m11).sub(m22);
+        let yy = one.sub(m00).add(m11).sub(m22);
+        let zz = one.sub(m00).sub(m11).add(m22);
+        let ww = one.add(m00).add(m11).add(m22);
+        let xy = e(0, 1).add(e(1, 0));
+        let xz = e(0, 2).add(e(2, 0));
+        let yz = e(1, 2).add(e(2, 1));
+        let xw = e(2, 1).sub(e(1, 2));
+        let yw = e(0, 2).sub(e(2, 0));
+        let zw = e(1, 0).sub(e(0, 1));
+        let pm = [
+            [xx, xy, xz, xw],
+            [xy, yy, yz, yw],
+            [xz, yz, zz, zw],
+            [xw, yw, zw, ww],
+        ];
+        // the Shepperd column: the first largest diagonal entry, from w
+        let mut best = ww;
+        let mut col = pm[3];
+        for (i, row) in pm.iter().enumerate().take(3) {
+            let gt = best.lt(row[i]);
+            best = best.blend(row[i], gt);
+            for k in 0..4 {
+                col[k] = col[k].blend(row[k], gt);
+            }
+        }
+        // one power step, then `quat::normalize` where `norm` takes its fast path
+        let mut next = [zero; 4];
+        for (x, row) in next.iter_mut().zip(&pm) {
+            *x = row[0]
+                .mul(col[0])
+                .add(row[1].mul(col[1]))
+                .add(row[2].mul(col[2]))
+                .add(row[3].mul(col[3]));
+        }
+        let s = next[0]
+            .mul(next[0])
+            .add(next[1].mul(next[1]))
+            .add(next[2].mul(next[2]))
+            .add(next[3].mul(next[3]));
+        let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
+        let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
+        ok = ok.and(c(small).lt(s)).and(s.lt(c(big)));
+        let inv = one.div(s.sqrt());
+        let o = out.as_mut_ptr().add(4 * n * b);
+        V::store4(
+            [
+                next[0].mul(inv),
+                next[1].mul(inv),
+                next[2].mul(inv),
+                next[3].mul(inv),
+            ],
+            o,
+        );
+        if !ok.all() {
+            let bad = !ok.bits();
+            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
+                let (i, k) = (9 * (n * b + l), 4 * (n * b + l));
+                from_matrix_each(&m[i..i + 9], &mut out[k..k + 4], n * b + l)?;
+            }
+        }
+    }
+    let done = full * n;
+    from_matrix_each(&m[9 * done..], &mut out[4 * done..], done)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lie::LieGroup;
+
+    fn lcg(s: &mut u64) -> f64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The vectorized `from_matrix` gives the element-wise function's bits
+    /// (and its errors, at the same index), for every remainder.
+    #[test]
+    fn from_matrix_many_matches_elementwise_bits() {
+        let mut s = 11u64;
+        for n in [0usize, 1, 3, 4, 5, 8, 9, 17, 203] {
+            let mut m = Vec::new();
+            for _ in 0..n {
+                let w = [lcg(&mut s) * 3.0, lcg(&mut s) * 3.0, lcg(&mut s) * 3.0];
+                m.extend_from_slice(&crate::so3::So3::<f64>::exp(&w).to_matrix());
+            }
+            if n > 9 {
+                m[9 * 6 + 1] += 1e-9; // not orthogonal to rounding: iterated
+            }
+            let mut fast = vec![0.0; 4 * n];
+            let mut want = vec![0.0; 4 * n];
+            from_matrix_many(&m, &mut fast).unwrap();
+            from_matrix_each(&m, &mut want, 0).unwrap();
+            for (k, (a, b)) in fast.iter().zip(&want).enumerate() {
+                assert_eq!(a.to_bits(), b.to_bits(), "{n} {k}: {a} {b}");
+            }
+            if n > 9 {
+                m[9 * 7 + 4] = f64::NAN;
+                m[9 * 8] *= -1.0;
+                assert_eq!(from_matrix_many(&m, &mut fast).unwrap_err().0, 7);
+            }
+        }
+    }
+}
