@@ -14,7 +14,7 @@ mod spline_py;
 mod text_py;
 
 use liekit::batch::{self, BadElement};
-use liekit::euler::{self, EulerSeq};
+use liekit::euler::EulerSeq;
 use liekit::{quat, so3, Real};
 use numpy::{Element, PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -486,7 +486,11 @@ fn so3_as_euler<'py>(
         let data = inp.data();
         let m = &mut mask;
         // ~100 ns per element: threads from ~700 elements on (`task_len_cost`)
-        run(py, n, || batch::map_flagged::<T, 4, 3>(data, o, m, 48, |q| euler::from_quat(&s, q)));
+        run(py, n, || {
+            batch::map_flagged_blocks(data, 4, o, 3, m, 48, |q, a, f| {
+                liekit::simd::euler::from_quat_many(&s, q, a, f)
+            })
+        });
         let mask = PyArray1::from_vec(py, mask).reshape(inp.batch.to_vec())?;
         Ok((out.into_any(), mask.into_any()))
     })

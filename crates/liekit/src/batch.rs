@@ -659,26 +659,43 @@ pub fn map_flagged<T: Real, const A: usize, const O: usize>(
     cost: usize,
     f: impl Fn(&[T; A]) -> ([T; O], bool) + Sync,
 ) {
-    let n = inp.len() / A;
-    assert_eq!(n, out.len() / O);
-    assert_eq!(n, flags.len());
-    let job = |start: usize, o: &mut [T], fl: &mut [bool]| {
-        let i = &inp[start * A..start * A + fl.len() * A];
+    map_flagged_blocks(inp, A, out, O, flags, cost, |i, o, fl| {
         for ((x, oc), flag) in i.chunks_exact(A).zip(o.chunks_exact_mut(O)).zip(fl) {
             let (v, b) = f(x.try_into().unwrap());
             oc.copy_from_slice(&v);
             *flag = b;
         }
+    })
+}
+
+/// [`map_flagged`] for kernels over ranges: `f(inputs, outputs, flags)` on
+/// contiguous ranges of elements (`la` input and `lo` output scalars and
+/// one flag each).
+pub fn map_flagged_blocks<T: Real>(
+    inp: &[T],
+    la: usize,
+    out: &mut [T],
+    lo: usize,
+    flags: &mut [bool],
+    cost: usize,
+    f: impl Fn(&[T], &mut [T], &mut [bool]) + Sync,
+) {
+    let n = inp.len() / la;
+    assert_eq!(n, out.len() / lo);
+    assert_eq!(n, flags.len());
+    let job = |start: usize, o: &mut [T], fl: &mut [bool]| {
+        f(&inp[start * la..start * la + fl.len() * la], o, fl)
     };
     #[cfg(feature = "parallel")]
     if let Some(per) = task_len_cost(n, cost) {
         use rayon::prelude::*;
-        out.par_chunks_mut(O * per)
+        out.par_chunks_mut(lo * per)
             .zip(flags.par_chunks_mut(per))
             .enumerate()
             .for_each(|(k, (o, fl))| job(k * per, o, fl));
         return;
     }
+    let _ = cost;
     job(0, out, flags);
 }
 

@@ -504,14 +504,12 @@ unsafe fn from_quat_fma(seq: &EulerSeq, q: &Quat<f64>, tol: f64) -> ([f64; 3], b
 /// h_cd + h_ab)`, equal to `2 atan2(h_cd, h_ab) − π/2` without the rounded
 /// subtraction of π/2. That halves the angles' error (worst ~1.7 eps per angle
 /// before, ~0.6 after), and with it the rebuild error of the returned angles.
-#[inline(always)]
-fn from_quat_dd<const F: bool, const V: bool>(
-    seq: &EulerSeq,
-    q: &Quat<f64>,
-    tol: f64,
-) -> ([f64; 3], bool) {
-    // The algorithm is written for extrinsic sequences; an intrinsic sequence is
-    // the extrinsic one read backwards, with the angles reversed at the end.
+/// The axes `(i, j, k)` of [`from_quat`]'s algorithm, whether the sequence is
+/// proper (`i = k`; then `k` is the third axis), and the sign of the
+/// permutation `(i, j, k)` of `(0, 1, 2)` (+1 even, −1 odd). The algorithm is
+/// written for extrinsic sequences; an intrinsic sequence is the extrinsic
+/// one read backwards, with the angles reversed at the end.
+pub(crate) fn outer_axes(seq: &EulerSeq) -> (usize, usize, usize, bool, f64) {
     let (i, j, mut k) = if seq.extrinsic {
         (seq.axes[0], seq.axes[1], seq.axes[2])
     } else {
@@ -521,9 +519,17 @@ fn from_quat_dd<const F: bool, const V: bool>(
     if proper {
         k = 3 - i - j;
     }
-    // +1 for an even permutation (i, j, k) of (0, 1, 2), −1 for an odd one.
     let even = (i + 1) % 3 == j;
-    let sign = if even { 1.0 } else { -1.0 };
+    (i, j, k, proper, if even { 1.0 } else { -1.0 })
+}
+
+#[inline(always)]
+fn from_quat_dd<const F: bool, const V: bool>(
+    seq: &EulerSeq,
+    q: &Quat<f64>,
+    tol: f64,
+) -> ([f64; 3], bool) {
+    let (i, j, k, proper, sign) = outer_axes(seq);
     let dd_sum = |x: f64, y: f64| {
         let (s, e) = two_sum(x, y);
         Dd { hi: s, lo: e }

@@ -134,3 +134,289 @@ unsafe fn quats(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
     let q = [component(0), component(1), component(2), component(3)];
     (q, ok)
 }
+
+/// A double-word number per lane: `euler`'s `Dd` on four lanes, with the
+/// same operations in the same order (FMA products, as `euler` uses where
+/// the CPU has FMA).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Dd4 {
+    hi: F64x4,
+    lo: F64x4,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Dd4 {
+    #[inline(always)]
+    fn new(x: F64x4) -> Self {
+        Dd4 {
+            hi: x,
+            lo: F64x4::splat(0.0),
+        }
+    }
+    #[inline(always)]
+    fn two_sum(a: F64x4, b: F64x4) -> Self {
+        let s = a.add(b);
+        let bb = s.sub(a);
+        Dd4 {
+            hi: s,
+            lo: a.sub(s.sub(bb)).add(b.sub(bb)),
+        }
+    }
+    #[inline(always)]
+    fn norm(hi: F64x4, lo: F64x4) -> Self {
+        let s = hi.add(lo);
+        Dd4 {
+            hi: s,
+            lo: lo.sub(s.sub(hi)),
+        }
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let s = Self::two_sum(self.hi, o.hi);
+        Self::norm(s.hi, s.lo.add(self.lo.add(o.lo)))
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let m = F64x4::splat(-0.0);
+        Dd4 {
+            hi: self.hi.xor(m),
+            lo: self.lo.xor(m),
+        }
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self.add(o.neg())
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let p = self.hi.mul(o.hi);
+        let e = self.hi.fma(o.hi, p.xor(F64x4::splat(-0.0)));
+        Self::norm(p, e.add(self.hi.mul(o.lo).add(self.lo.mul(o.hi))))
+    }
+    /// `max(|self.hi|, |o.hi|)` within `(1e-140, 1e140)`: where `euler`'s
+    /// `hypot_dd` and `atan2_dd_from` take their unscaled paths.
+    #[inline(always)]
+    fn normal_pair(self, o: Self) -> F64x4 {
+        let m = self.hi.abs().max(o.hi.abs());
+        F64x4::splat(1e-140).lt(m).and(m.lt(F64x4::splat(1e140)))
+    }
+}
+
+/// `euler`'s `hypot_dd` on its unscaled path (the caller checks `normal_pair`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn hypot4(a: Dd4, b: Dd4) -> Dd4 {
+    let q = a.mul(a).add(b.mul(b));
+    let r = q.hi.sqrt();
+    let p = r.mul(r);
+    let e = r.fma(r, p.xor(F64x4::splat(-0.0)));
+    let corr = q.hi.sub(p).sub(e).add(q.lo).div(F64x4::splat(2.0).mul(r));
+    Dd4::norm(r, corr)
+}
+
+/// `euler`'s `atan2_dd_from` of `atan2` of the high parts, on its unscaled path.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn atan2_dd4(y: Dd4, x: Dd4) -> F64x4 {
+    let t0 = super::math::atan2(y.hi, x.hi);
+    let num = x.hi.mul(y.lo).sub(y.hi.mul(x.lo));
+    t0.add(num.div(x.hi.mul(x.hi).add(y.hi.mul(y.hi))))
+}
+
+/// [`crate::euler::from_quat`] of `n` quaternions (`4n` values) into their
+/// angles (`3n`) and lock flags (`n`), with its bits: four float64 lanes on
+/// the common path (the same double-word operations in the same order, and
+/// the same vectorized `atan2` the element-wise function uses on this CPU),
+/// the rest (exact locks, magnitudes that need rescaling, non-finite
+/// entries) by `from_quat` itself. float32 through float64 lanes.
+pub fn from_quat_many<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut [bool]) {
+    assert_eq!(q.len() / 4, out.len() / 3);
+    assert_eq!(q.len() / 4, locked.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        if super::has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
+            return unsafe { from_quat_avx2(seq, q, out, locked) };
+        }
+    }
+    from_quat_each(seq, q, out, locked);
+}
+
+fn from_quat_each<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut [bool]) {
+    for ((x, o), l) in q.chunks_exact(4).zip(out.chunks_exact_mut(3)).zip(locked) {
+        let (a, f) = crate::euler::from_quat(seq, x.try_into().unwrap());
+        o.copy_from_slice(&a);
+        *l = f;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn from_quat_avx2<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut [bool]) {
+    use core::arch::x86_64::*;
+    let tol = crate::euler::lock_tolerance::<T>().to_f64();
+    let full = q.len() / 16;
+    for b in 0..full {
+        let p = q.as_ptr().add(16 * b);
+        let o = out.as_mut_ptr().add(12 * b);
+        let v = if let Some((qf, _)) = super::same_type::<T, f64>(q, &mut []) {
+            F64x4::load4(qf.as_ptr().add(16 * b))
+        } else {
+            let r = super::lanes::transpose4_ps([
+                _mm_loadu_ps(p as *const f32),
+                _mm_loadu_ps((p as *const f32).add(4)),
+                _mm_loadu_ps((p as *const f32).add(8)),
+                _mm_loadu_ps((p as *const f32).add(12)),
+            ]);
+            let w = |x: __m128| F64x4(_mm256_cvtps_pd(x));
+            [w(r[0]), w(r[1]), w(r[2]), w(r[3])]
+        };
+        let (ang, lk, ok) = angles4(seq, v, tol);
+        if let Some((of, _)) = super::same_type::<T, f64>(out, &mut []) {
+            F64x4::store3(ang, of.as_ptr().add(12 * b) as *mut f64);
+        } else {
+            let n = |x: F64x4| _mm256_cvtpd_ps(x.0);
+            super::lanes::store3_ps([n(ang[0]), n(ang[1]), n(ang[2])], o as *mut f32);
+        }
+        let (lk, bad) = (lk.bits(), !ok.bits());
+        for l in 0..4 {
+            let e = 4 * b + l;
+            locked[e] = lk & (1 << l) != 0;
+            if bad & (1 << l) != 0 {
+                from_quat_each(
+                    seq,
+                    &q[4 * e..4 * e + 4],
+                    &mut out[3 * e..3 * e + 3],
+                    &mut locked[e..e + 1],
+                );
+            }
+        }
+    }
+    let d = 4 * full;
+    from_quat_each(seq, &q[4 * d..], &mut out[3 * d..], &mut locked[d..]);
+}
+
+/// The angles (sequence order), lock flags and which lanes took the common
+/// path, of four quaternions `[x, y, z, w]`: `euler`'s `from_quat_dd` step
+/// by step.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn angles4(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3], F64x4, F64x4) {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let c = F64x4::splat;
+    let (i, j, k, proper, sign) = crate::euler::outer_axes(seq);
+    let sign = c(sign);
+    let qk = q[k].mul(sign);
+    let neg = |x: F64x4| x.xor(c(-0.0));
+    let (a, b, cc, d) = if proper {
+        (Dd4::new(q[3]), Dd4::new(q[i]), Dd4::new(q[j]), Dd4::new(qk))
+    } else {
+        (
+            Dd4::two_sum(q[3], neg(q[j])),
+            Dd4::two_sum(q[i], qk),
+            Dd4::two_sum(q[j], q[3]),
+            Dd4::two_sum(qk, neg(q[i])),
+        )
+    };
+    let mut ok = cc.normal_pair(d).and(a.normal_pair(b));
+    let hcd = hypot4(cc, d);
+    let hab = hypot4(a, b);
+    // no lift needed (`from_quat_dd` lifts pairs below SQRT_MIN_POSITIVE)
+    let lim = c(f64::SQRT_MIN_POSITIVE);
+    ok = ok.and(lim.le(hab.hi)).and(lim.le(hcd.hi));
+    let (mid_y, mid_x) = if proper {
+        (hcd, hab)
+    } else {
+        (hcd.sub(hab), hcd.add(hab))
+    };
+    let (bc, ad, ac, bd) = (b.mul(cc), a.mul(d), a.mul(cc), b.mul(d));
+    let (o1, o2) = ((bc.sub(ad), ac.add(bd)), (bc.add(ad), ac.sub(bd)));
+    ok = ok
+        .and(mid_y.normal_pair(mid_x))
+        .and(o1.0.normal_pair(o1.1))
+        .and(o2.0.normal_pair(o2.1));
+    let mid = c(2.0).mul(atan2_dd4(mid_y, mid_x));
+    let first = atan2_dd4(o1.0, o1.1);
+    let mut third = atan2_dd4(o2.0, o2.1);
+    if !proper {
+        third = third.mul(sign);
+    }
+    // `f64::clamp`: ties (and a NaN) keep `x`, signed zeros included
+    let clamp = |x: F64x4, lo: f64, hi: f64| c(lo).max(c(hi).min(x));
+    let (first, third) = (clamp(first, -PI, PI), clamp(third, -PI, PI));
+    let (mid, locked) = if proper {
+        let m = clamp(mid, 0.0, PI);
+        (m, m.le(c(tol)).or(c(PI).sub(m).le(c(tol))))
+    } else {
+        let m = clamp(mid, -FRAC_PI_2, FRAC_PI_2);
+        (m, c(FRAC_PI_2).sub(m.abs()).le(c(tol)))
+    };
+    let ang = if seq.extrinsic {
+        [first, mid, third]
+    } else {
+        [third, mid, first]
+    };
+    (ang, locked, ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use crate::simd::tests::lcg;
+
+    /// `from_quat_many` gives `from_quat`'s bits and flags for every
+    /// remainder and sequence, at exact locks, near them, and for magnitudes
+    /// that take the rescaled paths (those lanes by `from_quat` itself).
+    #[test]
+    fn from_quat_many_matches_elementwise_bits() {
+        let mut s = 5u64;
+        for name in ["xyz", "ZYX", "zxz", "XYX", "yzx", "YXY", "zyx", "XZX"] {
+            let seq = EulerSeq::parse(name).unwrap();
+            for n in [0usize, 1, 3, 4, 5, 8, 9, 17, 203] {
+                let mut q: Vec<f64> = (0..4 * n).map(|_| lcg(&mut s)).collect();
+                for e in q.chunks_exact_mut(4) {
+                    let r = (e.iter().map(|x| x * x).sum::<f64>()).sqrt();
+                    e.iter_mut().for_each(|x| *x /= r);
+                }
+                if n > 9 {
+                    q[4..8].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]); // exact lock
+                    q[8..12].copy_from_slice(&[1e-200, 0.0, 0.0, 1.0]);
+                    q[12..16].copy_from_slice(&[0.5, 0.5, 0.5, 0.5]);
+                    q[16..20].copy_from_slice(&[
+                        1e-9,
+                        core::f64::consts::FRAC_1_SQRT_2,
+                        1e-9,
+                        core::f64::consts::FRAC_1_SQRT_2,
+                    ]);
+                    q[20..24].copy_from_slice(&[f64::NAN, 0.0, 0.0, 1.0]);
+                }
+                let (mut a, mut fa) = (vec![0.0; 3 * n], vec![false; n]);
+                let (mut b, mut fb) = (vec![0.0; 3 * n], vec![false; n]);
+                from_quat_many(&seq, &q, &mut a, &mut fa);
+                from_quat_each(&seq, &q, &mut b, &mut fb);
+                assert_eq!(fa, fb, "{name} {n}");
+                for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+                    assert!(
+                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                        "{name} {n} {k}: {x} {y}"
+                    );
+                }
+                let q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
+                let (mut a, mut fa) = (vec![0.0f32; 3 * n], vec![false; n]);
+                let (mut b, mut fb) = (vec![0.0f32; 3 * n], vec![false; n]);
+                from_quat_many(&seq, &q32, &mut a, &mut fa);
+                from_quat_each(&seq, &q32, &mut b, &mut fb);
+                assert_eq!(fa, fb, "{name} {n} f32");
+                for (x, y) in a.iter().zip(&b) {
+                    assert!(
+                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                        "{name} {n} f32"
+                    );
+                }
+            }
+        }
+    }
+}

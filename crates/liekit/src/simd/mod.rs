@@ -235,10 +235,11 @@ unsafe fn mat3_apply_avx2(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn lcg(s: &mut u64) -> f64 {
+    /// A reproducible uniform sample in [−1, 1) (the SIMD tests' inputs).
+    pub(crate) fn lcg(s: &mut u64) -> f64 {
         *s = s
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);

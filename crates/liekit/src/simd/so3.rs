@@ -319,12 +319,7 @@ mod tests {
     use super::*;
     use crate::lie::LieGroup;
 
-    fn lcg(s: &mut u64) -> f64 {
-        *s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::simd::tests::lcg;
 
     /// The vectorized `from_matrix` gives the element-wise function's bits
     /// (and its errors, at the same index), for every remainder.
