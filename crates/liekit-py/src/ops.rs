@@ -201,7 +201,18 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
     f: impl Fn(&A, &B) -> O + Send + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     type Never<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
-    bin_prepared::<T, A, B, O, A, W>(py, xa, yb, out_tail, out, finite_b, f, None::<Never<A, T>>)
+    type NoPairs<T> = fn(&[T], &[T], &mut [T]);
+    bin_prepared::<T, A, B, O, A, W>(
+        py,
+        xa,
+        yb,
+        out_tail,
+        out,
+        finite_b,
+        f,
+        None::<Never<A, T>>,
+        None::<NoPairs<T>>,
+    )
 }
 
 /// [`bin`], with a second form of `f` for one `x` against many `y`:
@@ -209,7 +220,9 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
 /// `g(&prepared, ys, outs)` over ranges of the `y`s, which must give the bits
 /// of `f(x, y)` for each (an element's rotation matrix once, then a
 /// vectorized matrix-vector product over the points). Used when `x` holds a
-/// single element and the result more than one.
+/// single element and the result more than one. `pairs(xs, ys, outs)`, when
+/// given, computes `f` of element-wise pairs over ranges (with `f`'s bits):
+/// used when the two batches have the same shape.
 #[allow(clippy::too_many_arguments)]
 fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
     py: Python<'py>,
@@ -220,6 +233,7 @@ fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, c
     finite_b: Option<&str>,
     f: impl Fn(&A, &B) -> O + Send + Sync,
     one: Option<(impl Fn(&A) -> P, impl Fn(&P, &[T], &mut [T]) + Sync)>,
+    pairs: Option<impl Fn(&[T], &[T], &mut [T]) + Sync + Send>,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let x = Input::<T>::new(x, xname, ta)?;
     let y = Input::<T>::new(y, yname, tb)?;
@@ -237,6 +251,14 @@ fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, c
             let pa = prepare(A::from_slice(a));
             run(py, n, || {
                 batch::map_blocks::<T, W>(b, B::LEN, o, O::LEN, |i, oc| g(&pa, i, oc))
+            });
+            return Ok(out);
+        }
+    }
+    if let Some(g) = pairs {
+        if sa == sb {
+            run(py, n, || {
+                batch::zip_blocks::<T, W>((a, A::LEN), (b, B::LEN), o, O::LEN, g)
             });
             return Ok(out);
         }
@@ -1074,6 +1096,8 @@ where
                 G::act_prepared_many(pr, None, i, o)
             },
         )),
+        // element-wise pairs: the vectorized `act_many` (the same bits)
+        Some(G::act_many),
     )
     .map(|a| a.into_any())
 }

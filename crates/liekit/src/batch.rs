@@ -616,6 +616,35 @@ pub fn map_blocks<T: Real, const W: bool>(
     );
 }
 
+/// [`map_blocks`] over two batches of the same length: `f(a, b, outputs)`
+/// on contiguous ranges of elements (`la`, `lb` input and `lo` output
+/// scalars each).
+#[inline(always)]
+pub fn zip_blocks<T: Real, const W: bool>(
+    a: (&[T], usize),
+    b: (&[T], usize),
+    out: &mut [T],
+    lo: usize,
+    f: impl Fn(&[T], &[T], &mut [T]) + Sync,
+) {
+    let ((a, la), (b, lb)) = (a, b);
+    assert_eq!(a.len() / la, out.len() / lo);
+    assert_eq!(b.len() / lb, out.len() / lo);
+    for_ranges::<T, W>(
+        out,
+        lo,
+        #[inline(always)]
+        |start, o| {
+            let n = o.len() / lo;
+            f(
+                &a[start * la..(start + n) * la],
+                &b[start * lb..(start + n) * lb],
+                o,
+            )
+        },
+    );
+}
+
 /// [`map_blocks`] for kernels that can fail: `f` returns the first bad
 /// element of its range (its index in the range, and why); the first bad
 /// element of the whole batch is returned.

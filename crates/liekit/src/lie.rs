@@ -149,6 +149,21 @@ pub trait LieGroup: Copy + Sized {
     fn act_prepare(&self) -> Self::ActPrepared;
     /// The action from [`act_prepare`](LieGroup::act_prepare)'s result.
     fn act_prepared(prep: &Self::ActPrepared, p: &Self::Point) -> Self::Point;
+    /// [`act`](LieGroup::act) of many elements (parameters one after the
+    /// other) each on its own point (`p.len() = out.len() = POINT_DIM · n`),
+    /// with the bits of `act`. SO(3) runs a vectorized kernel
+    /// ([`crate::simd::so3::act_many`]); the default is the loop.
+    fn act_many(x: &[Self::Scalar], p: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        let (d, k) = (Self::POINT_DIM, Self::PARAMS);
+        for ((e, v), o) in x
+            .chunks_exact(k)
+            .zip(p.chunks_exact(d))
+            .zip(out.chunks_exact_mut(d))
+        {
+            let g = Self::from_params_unchecked(Self::Params::from_slice(e));
+            o.copy_from_slice(g.act(Self::Point::from_slice(v)).as_ref());
+        }
+    }
     /// [`act_prepared`](LieGroup::act_prepared) on many points stored one
     /// after the other (`p.len() = out.len() = POINT_DIM · n`), each followed
     /// by `+ shift` when given: the same bits point by point. SO(3) and SE(3)

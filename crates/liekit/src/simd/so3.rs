@@ -314,6 +314,97 @@ unsafe fn from_matrix_avx2<V: Lanes>(
     from_matrix_each(&m[9 * done..], &mut out[4 * done..], done)
 }
 
+/// [`crate::quat::rotate`] of `n` quaternions (`4n` values) each on its
+/// point (`3n`) into `out` (`3n`), with its bits: the rotation matrix
+/// `quat::rotation_matrix_for_act` and the product in the same order, lane
+/// by lane; a product that is not finite is left to `rotate` (its rescaled
+/// path).
+pub fn act_many<T: Real>(q: &[T], p: &[T], out: &mut [T]) {
+    assert_eq!(q.len() / 4, p.len() / 3);
+    assert_eq!(p.len(), out.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        if super::has_avx2_fma() {
+            if let (Some((qf, of)), Some((pf, _))) = (
+                super::same_type::<T, f64>(q, out),
+                super::same_type::<T, f64>(p, &mut []),
+            ) {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { act_avx2::<F64x4>(qf, pf, of) };
+            }
+            if let (Some((qf, of)), Some((pf, _))) = (
+                super::same_type::<T, f32>(q, out),
+                super::same_type::<T, f32>(p, &mut []),
+            ) {
+                // SAFETY: likewise.
+                return unsafe { act_avx2::<F32x8>(qf, pf, of) };
+            }
+        }
+    }
+    act_each(q, p, out);
+}
+
+fn act_each<T: Real>(q: &[T], p: &[T], out: &mut [T]) {
+    for ((e, v), o) in q
+        .chunks_exact(4)
+        .zip(p.chunks_exact(3))
+        .zip(out.chunks_exact_mut(3))
+    {
+        o.copy_from_slice(&crate::quat::rotate(
+            e.try_into().unwrap(),
+            v.try_into().unwrap(),
+        ));
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
+    let n = V::N;
+    let full = p.len() / 3 / n;
+    let two = V::splat(2.0);
+    let zero = V::splat(0.0);
+    for b in 0..full {
+        let [x, y, z, w] = V::load4(q.as_ptr().add(4 * n * b));
+        let pt = V::load3(p.as_ptr().add(3 * n * b));
+        // `quat::rotation_matrix_for_act`
+        let (xx, yy, zz, ww) = (x.mul(x), y.mul(y), z.mul(z), w.mul(w));
+        let inv = two.sub(xx.add(yy).add(zz.add(ww)));
+        let (xi, yi, zi) = (x.add(x).mul(inv), y.add(y).mul(inv), z.add(z).mul(inv));
+        let (xy, xz, yz) = (x.mul(yi), x.mul(zi), y.mul(zi));
+        let (wx, wy, wz) = (w.mul(xi), w.mul(yi), w.mul(zi));
+        let m = [
+            [ww.add(xx).sub(yy.add(zz)).mul(inv), xy.sub(wz), xz.add(wy)],
+            [xy.add(wz), ww.add(yy).sub(xx.add(zz)).mul(inv), yz.sub(wx)],
+            [xz.sub(wy), yz.add(wx), ww.add(zz).sub(xx.add(yy)).mul(inv)],
+        ];
+        // `quat::mat_vec`
+        let row = |r: usize| {
+            m[r][0]
+                .mul(pt[0])
+                .add(m[r][1].mul(pt[1]))
+                .add(m[r][2].mul(pt[2]))
+        };
+        let o = [row(0), row(1), row(2)];
+        V::store3(o, out.as_mut_ptr().add(3 * n * b));
+        let fin = |v: V| v.sub(v).eq(zero);
+        let ok = fin(o[0]).and(fin(o[1])).and(fin(o[2]));
+        if !ok.all() {
+            let bad = !ok.bits();
+            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
+                let e = n * b + l;
+                act_each(
+                    &q[4 * e..4 * e + 4],
+                    &p[3 * e..3 * e + 3],
+                    &mut out[3 * e..3 * e + 3],
+                );
+            }
+        }
+    }
+    let d = n * full;
+    act_each(&q[4 * d..], &p[3 * d..], &mut out[3 * d..]);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -346,6 +437,46 @@ mod tests {
                 m[9 * 7 + 4] = f64::NAN;
                 m[9 * 8] *= -1.0;
                 assert_eq!(from_matrix_many(&m, &mut fast).unwrap_err().0, 7);
+            }
+        }
+    }
+
+    /// The vectorized act of element-wise pairs gives `quat::rotate`'s bits,
+    /// for every remainder, with overflowing and non-finite points.
+    #[test]
+    fn act_many_matches_elementwise_bits() {
+        let mut s = 21u64;
+        for n in [0usize, 1, 3, 4, 5, 8, 9, 17, 203] {
+            let mut q = Vec::new();
+            for _ in 0..n {
+                let w = [lcg(&mut s) * 3.0, lcg(&mut s) * 3.0, lcg(&mut s) * 3.0];
+                q.extend_from_slice(&crate::so3::exp(&w));
+            }
+            let mut p: Vec<f64> = (0..3 * n).map(|_| 1e3 * lcg(&mut s)).collect();
+            if n > 9 {
+                p[3..6].copy_from_slice(&[1e308, 1e308, -1e308]);
+                p[7] = f64::INFINITY;
+                p[11] = f64::NAN;
+            }
+            let (mut a, mut b) = (vec![0.0; 3 * n], vec![0.0; 3 * n]);
+            act_many(&q, &p, &mut a);
+            act_each(&q, &p, &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "{n}: {x} {y}"
+                );
+            }
+            let q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
+            let p32: Vec<f32> = p.iter().map(|&x| x as f32).collect();
+            let (mut a, mut b) = (vec![0.0f32; 3 * n], vec![0.0f32; 3 * n]);
+            act_many(&q32, &p32, &mut a);
+            act_each(&q32, &p32, &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "{n} f32: {x} {y}"
+                );
             }
         }
     }
