@@ -109,11 +109,7 @@ pub trait LieGroup: Copy + Sized {
     /// whose bits can differ from `exp`'s in the last place; the default is
     /// the loop. Returns whether every entry of `tau` was finite.
     fn exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
-        let (d, p) = (Self::DOF, Self::PARAMS);
-        for (t, o) in tau.chunks_exact(d).zip(out.chunks_exact_mut(p)) {
-            o.copy_from_slice(Self::exp(Self::Tangent::from_slice(t)).params().as_ref());
-        }
-        crate::batch::first_non_finite(tau, d).is_none()
+        exp_many_each::<Self>(tau, out)
     }
     /// [`exp`](LieGroup::exp) of one tangent as [`exp_many`](LieGroup::exp_many)
     /// computes it: the bits a batch gives that element.
@@ -131,11 +127,7 @@ pub trait LieGroup: Copy + Sized {
     /// [`log`](LieGroup::log) of many elements' parameters likewise
     /// ([`crate::simd::so3::log_many`] for SO(3)).
     fn log_many(x: &[Self::Scalar], out: &mut [Self::Scalar]) {
-        let (d, p) = (Self::DOF, Self::PARAMS);
-        for (e, o) in x.chunks_exact(p).zip(out.chunks_exact_mut(d)) {
-            let t = Self::from_params_unchecked(Self::Params::from_slice(e)).log();
-            o.copy_from_slice(t.as_ref());
-        }
+        log_many_each::<Self>(x, out)
     }
     /// Group product `self ∘ other`.
     fn compose(&self, other: &Self) -> Self;
@@ -547,4 +539,23 @@ pub(crate) fn check_homogeneous_row<T: Real>(row: &[T]) -> Result<(), &'static s
         }
     }
     Ok(())
+}
+
+/// The loop of [`LieGroup::exp_many`]: [`LieGroup::exp`] of each tangent;
+/// whether every entry of `tau` was finite.
+pub fn exp_many_each<G: LieGroup>(tau: &[G::Scalar], out: &mut [G::Scalar]) -> bool {
+    let (d, p) = (G::DOF, G::PARAMS);
+    for (t, o) in tau.chunks_exact(d).zip(out.chunks_exact_mut(p)) {
+        o.copy_from_slice(G::exp(G::Tangent::from_slice(t)).params().as_ref());
+    }
+    crate::batch::first_non_finite(tau, d).is_none()
+}
+
+/// The loop of [`LieGroup::log_many`]: [`LieGroup::log`] of each element.
+pub fn log_many_each<G: LieGroup>(x: &[G::Scalar], out: &mut [G::Scalar]) {
+    let (d, p) = (G::DOF, G::PARAMS);
+    for (e, o) in x.chunks_exact(p).zip(out.chunks_exact_mut(d)) {
+        let t = G::from_params_unchecked(G::Params::from_slice(e)).log();
+        o.copy_from_slice(t.as_ref());
+    }
 }

@@ -85,6 +85,16 @@ pub trait SeRotation: LieGroup {
         };
         (Self::exp(phi), Self::v_times(phi, rho), blocks)
     }
+    /// [`LieGroup::exp_many`] of [`Se<Self>`]: the loop by default; SO(3)
+    /// runs a vectorized kernel ([`crate::simd::se3::exp_many`]).
+    fn se_exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
+        crate::lie::exp_many_each::<Se<Self>>(tau, out)
+    }
+    /// [`LieGroup::log_many`] of [`Se<Self>`] likewise
+    /// ([`crate::simd::se3::log_many`] for SO(3)).
+    fn se_log_many(x: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        crate::lie::log_many_each::<Se<Self>>(x, out)
+    }
     /// `(Log(R), V(φ)⁻¹ t)`: SE(n)'s `Log`; the default computes `V⁻¹` from `φ`.
     #[inline]
     fn log_v_inv(&self, t: &Self::Point) -> (Self::Tangent, Self::Point) {
@@ -313,6 +323,14 @@ impl<R: SeRotation> LieGroup for Se<R> {
     fn log(&self) -> R::SeTangent {
         let (phi, rho) = self.r.log_v_inv(&self.t);
         Self::join(&rho, &phi)
+    }
+    /// [`SeRotation::se_exp_many`] (vectorized for SE(3)).
+    fn exp_many(tau: &[R::Scalar], out: &mut [R::Scalar]) -> bool {
+        R::se_exp_many(tau, out)
+    }
+    /// [`SeRotation::se_log_many`] (vectorized for SE(3)).
+    fn log_many(x: &[R::Scalar], out: &mut [R::Scalar]) {
+        R::se_log_many(x, out)
     }
     #[inline(always)]
     fn compose(&self, other: &Self) -> Self {

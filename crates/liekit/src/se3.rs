@@ -388,6 +388,12 @@ impl<T: Real> SeRotation for So3<T> {
     fn v_times(phi: &[T; 3], rho: &[T; 3]) -> [T; 3] {
         v_times(phi, rho)
     }
+    fn se_exp_many(tau: &[T], out: &mut [T]) -> bool {
+        crate::simd::se3::exp_many(tau, out)
+    }
+    fn se_log_many(x: &[T], out: &mut [T]) {
+        crate::simd::se3::log_many(x, out)
+    }
     #[inline(always)]
     fn v_inv_times(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
         v_inv_times(phi, t)

@@ -106,7 +106,7 @@ pub fn axis_angle_robust<T: Real>(w: &[T; 3]) -> ([T; 3], T, T) {
 }
 
 /// Taylor coefficients of `(x − sin x)/x³ = Σ (−1)^k x^{2k} / (2k+3)!`.
-const X_MINUS_SIN: [f64; 14] = [
+pub(crate) const X_MINUS_SIN: [f64; 14] = [
     0.16666666666666666,
     -0.008333333333333333,
     0.0001984126984126984,

@@ -17,6 +17,7 @@ pub mod euler;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 mod math;
+pub mod se3;
 pub mod so3;
 
 #[cfg(target_arch = "x86_64")]
@@ -25,7 +26,7 @@ pub use math::{atan2_each, sincos_each};
 
 /// Runs `block(input, output)` on every full block of `n` elements (`a`
 /// input and `b` output values each), then on the rest padded with `pad`
-/// (an input every lane takes without falling back). `n · max(a, b) ≤ 32`.
+/// (an input every lane takes without falling back). `n · max(a, b) ≤ 64`.
 #[inline(always)]
 pub(crate) unsafe fn blocks<S: Copy>(
     n: usize,
@@ -36,17 +37,42 @@ pub(crate) unsafe fn blocks<S: Copy>(
     pad: S,
     mut block: impl FnMut(*const S, *mut S),
 ) {
+    debug_assert!(n * a.max(b) <= 64);
     let full = inp.len() / a / n;
     for k in 0..full {
         block(inp.as_ptr().add(k * n * a), out.as_mut_ptr().add(k * n * b));
     }
     let rest = inp.len() / a - full * n;
     if rest > 0 {
-        let mut i = [pad; 32];
-        let mut o = [pad; 32];
+        let mut i = [pad; 64];
+        let mut o = [pad; 64];
         i[..rest * a].copy_from_slice(&inp[full * n * a..]);
         block(i.as_ptr(), o.as_mut_ptr());
         out[full * n * b..].copy_from_slice(&o[..rest * b]);
+    }
+}
+
+/// The lanes of a block whose mask `good` is false, computed again by the
+/// element-wise `f` from the block's input `pi` (`A` values an element)
+/// into its output `po` (`B` values).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) unsafe fn redo_lanes<V: lanes::Lanes, const A: usize, const B: usize>(
+    good: V,
+    pi: *const V::S,
+    po: *mut V::S,
+    mut f: impl FnMut(&[V::S; A]) -> [V::S; B],
+) {
+    if good.all() {
+        return;
+    }
+    let bad = !good.bits();
+    for l in 0..V::N {
+        if bad & (1 << l) != 0 {
+            let x: &[V::S; A] = &*(pi.add(A * l) as *const [V::S; A]);
+            let y = f(x);
+            core::ptr::copy_nonoverlapping(y.as_ptr(), po.add(B * l), B);
+        }
     }
 }
 

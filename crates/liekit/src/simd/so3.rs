@@ -67,13 +67,16 @@ pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
     }
 }
 
-/// `x² + y² + z²` summed left to right, as [`crate::real::norm`] does, and
-/// whether `norm` would return its square root as is (the sum neither
-/// overflowed nor lost bits to underflow, or is zero).
+/// `x² + y² + z² (+ …)` summed left to right, as [`crate::real::norm`]
+/// does, and whether `norm` would return its square root as is (the sum
+/// neither overflowed nor lost bits to underflow, or is zero).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn sum_sq<V: Lanes>([x, y, z]: [V; 3]) -> (V, V) {
-    let s = x.mul(x).add(y.mul(y)).add(z.mul(z));
+pub(crate) fn sum_sq<V: Lanes, const K: usize>(v: [V; K]) -> (V, V) {
+    let mut s = v[0].mul(v[0]);
+    for x in &v[1..] {
+        s = s.add(x.mul(*x));
+    }
     let t = |v: V::S| V::splat(v.to_f64());
     let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
     let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
@@ -82,42 +85,78 @@ fn sum_sq<V: Lanes>([x, y, z]: [V; 3]) -> (V, V) {
     (s, fast)
 }
 
+/// [`crate::so3::exp`] of the rotation vectors `v` lane by lane, with what
+/// SE(3)'s `Exp` shares: the quaternion, the lanes it holds exactly
+/// (`good`: the others are left to the element-wise function), `θ` and
+/// `sin(θ/2)` (valid in the `good` lanes at or above the series threshold).
+#[cfg(target_arch = "x86_64")]
+pub(crate) struct ExpLanes<V> {
+    pub q: [V; 4],
+    pub good: V,
+    pub theta: V,
+    pub sin_half: V,
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn exp_lanes<V: Lanes>(v: [V; 3]) -> ExpLanes<V> {
+    let c = |v: V::S| V::splat(v.to_f64());
+    let (s, fast) = sum_sq(v);
+    let theta = s.sqrt();
+    let (sn, cs, ok) = super::math::sincos(theta.mul(c(V::S::HALF)));
+    // the series below EPSILON^(1/4), as `series::half_angle_coeffs`
+    let ser = theta.lt(c(V::S::EPS_POW_QUARTER));
+    let t2 = theta.mul(theta);
+    let c_ser = c(V::S::ONE)
+        .sub(t2.mul(c(V::S::from_f64(1.0 / 8.0))))
+        .add(t2.mul(t2).mul(c(V::S::from_f64(1.0 / 384.0))));
+    let k_ser = c(V::S::HALF).sub(t2.mul(c(V::S::from_f64(1.0 / 48.0))));
+    let k = sn.div(theta).blend(k_ser, ser);
+    let cw = cs.blend(c_ser, ser);
+    ExpLanes {
+        q: [k.mul(v[0]), k.mul(v[1]), k.mul(v[2]), cw],
+        good: fast.and(ok.or(ser)),
+        theta,
+        sin_half: sn,
+    }
+}
+
+/// [`crate::so3::log`] of the quaternions `[x, y, z, w]` lane by lane: the
+/// rotation vector, the lanes it holds exactly (`fast`) and `‖(x, y, z)‖`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn log_lanes<V: Lanes>([x, y, z, w]: [V; 4]) -> ([V; 3], V, V) {
+    let c = |v: V::S| V::splat(v.to_f64());
+    let one = V::S::ONE;
+    let (s, fast) = sum_sq([x, y, z]);
+    let n = s.sqrt();
+    let aw = w.abs();
+    // `series::atan_ratio(n, |w|)`, both branches
+    let ser = n.lt(c(V::S::EPS_POW_QUARTER * V::S::HALF));
+    let inv_w = c(one).div(aw);
+    let xx = n.mul(inv_w);
+    let third = c(V::S::from_f64(1.0 / 3.0));
+    let f_ser = c(V::S::TWO)
+        .mul(inv_w)
+        .mul(c(one).sub(xx.mul(xx).mul(third)));
+    let at = super::math::atan2(n, aw);
+    let f = c(V::S::TWO).mul(at).div(n).blend(f_ser, ser);
+    let f = f.blend(f.xor(V::splat(-0.0)), w.lt(c(V::S::ZERO)));
+    ([f.mul(x), f.mul(y), f.mul(z)], fast, n)
+}
+
 /// [`exp_many`] in blocks; lanes outside the block's range by [`crate::so3::exp`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) -> bool {
-    let c = |v: V::S| V::splat(v.to_f64());
-    let eps4 = V::S::EPS_POW_QUARTER;
     let mut finite = true;
     super::blocks(V::N, w, 3, out, 4, V::S::ZERO, |pi, po| {
-        let v = V::load3(pi);
-        let (s, fast) = sum_sq(v);
-        let theta = s.sqrt();
-        let (sn, cs, ok) = super::math::sincos(theta.mul(c(V::S::HALF)));
-        // the series below EPSILON^(1/4), as `series::half_angle_coeffs`
-        let ser = theta.lt(c(eps4));
-        let t2 = theta.mul(theta);
-        let c_ser = c(V::S::ONE)
-            .sub(t2.mul(c(V::S::from_f64(1.0 / 8.0))))
-            .add(t2.mul(t2).mul(c(V::S::from_f64(1.0 / 384.0))));
-        let k_ser = c(V::S::HALF).sub(t2.mul(c(V::S::from_f64(1.0 / 48.0))));
-        let k = sn.div(theta).blend(k_ser, ser);
-        let cw = cs.blend(c_ser, ser);
-        V::store4([k.mul(v[0]), k.mul(v[1]), k.mul(v[2]), cw], po);
-        let good = fast.and(ok.or(ser));
-        if !good.all() {
-            let bad = !good.bits();
-            for l in 0..V::N {
-                if bad & (1 << l) != 0 {
-                    let x: &[V::S; 3] = core::slice::from_raw_parts(pi.add(3 * l), 3)
-                        .try_into()
-                        .unwrap();
-                    finite &= x.iter().all(|v| v.is_finite());
-                    let q = crate::so3::exp(x);
-                    core::ptr::copy_nonoverlapping(q.as_ptr(), po.add(4 * l), 4);
-                }
-            }
-        }
+        let e = exp_lanes(V::load3(pi));
+        V::store4(e.q, po);
+        super::redo_lanes(e.good, pi, po, |x: &[V::S; 3]| {
+            finite &= x.iter().all(|v| v.is_finite());
+            crate::so3::exp(x)
+        });
     });
     finite
 }
@@ -126,35 +165,10 @@ unsafe fn exp_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) -> bool {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
-    let c = |v: V::S| V::splat(v.to_f64());
-    let one = V::S::ONE;
     super::blocks(V::N, q, 4, out, 3, V::S::ZERO, |pi, po| {
-        let [x, y, z, w] = V::load4(pi);
-        let (s, fast) = sum_sq([x, y, z]);
-        let n = s.sqrt();
-        let aw = w.abs();
-        // `series::atan_ratio(n, |w|)`, both branches
-        let ser = n.lt(c(V::S::EPS_POW_QUARTER * V::S::HALF));
-        let inv_w = c(one).div(aw);
-        let xx = n.mul(inv_w);
-        let third = c(V::S::from_f64(1.0 / 3.0));
-        let f_ser = c(V::S::TWO)
-            .mul(inv_w)
-            .mul(c(one).sub(xx.mul(xx).mul(third)));
-        let at = super::math::atan2(n, aw);
-        let f = c(V::S::TWO).mul(at).div(n).blend(f_ser, ser);
-        let f = f.blend(f.xor(V::splat(-0.0)), w.lt(c(V::S::ZERO)));
-        V::store3([f.mul(x), f.mul(y), f.mul(z)], po);
-        if !fast.all() {
-            let bad = !fast.bits();
-            for l in 0..V::N {
-                if bad & (1 << l) != 0 {
-                    let e = core::slice::from_raw_parts(pi.add(4 * l), 4);
-                    let r = crate::so3::log(e.try_into().unwrap());
-                    core::ptr::copy_nonoverlapping(r.as_ptr(), po.add(3 * l), 3);
-                }
-            }
-        }
+        let (r, fast, _) = log_lanes(V::load4(pi));
+        V::store3(r, po);
+        super::redo_lanes(fast, pi, po, crate::so3::log);
     });
 }
 
