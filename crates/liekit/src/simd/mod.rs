@@ -76,6 +76,36 @@ pub(crate) unsafe fn redo_lanes<V: lanes::Lanes, const A: usize, const B: usize>
     }
 }
 
+/// `return kernel::<F64x4>(inputs…, out)` (or `F32x8`) when `T` is float64
+/// (or float32) and the CPU has AVX2 and FMA; nothing otherwise (the caller
+/// goes on to its element-wise loop). Every slice is `&[T]` / `&mut [T]`.
+macro_rules! on_lanes {
+    ($t:ty, $kernel:ident($($i:expr),*; $o:expr)) => {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if $crate::simd::has_avx2_fma() {
+                if let Some((_, o)) = $crate::simd::same_type::<$t, f64>(&[], $o) {
+                    let i = ($($crate::simd::same_type::<$t, f64>($i, &mut []).unwrap().0),*);
+                    // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                    return unsafe { $crate::simd::on_lanes!(@call $kernel, F64x4, i, o, $($i),*) };
+                }
+                if let Some((_, o)) = $crate::simd::same_type::<$t, f32>(&[], $o) {
+                    let i = ($($crate::simd::same_type::<$t, f32>($i, &mut []).unwrap().0),*);
+                    // SAFETY: likewise.
+                    return unsafe { $crate::simd::on_lanes!(@call $kernel, F32x8, i, o, $($i),*) };
+                }
+            }
+        }
+    };
+    (@call $kernel:ident, $v:ident, $i:ident, $o:ident, $a:expr) => {
+        $kernel::<$crate::simd::lanes::$v>($i, $o)
+    };
+    (@call $kernel:ident, $v:ident, $i:ident, $o:ident, $a:expr, $b:expr) => {
+        $kernel::<$crate::simd::lanes::$v>($i.0, $i.1, $o)
+    };
+}
+pub(crate) use on_lanes;
+
 /// Whether the CPU has AVX2 and FMA (detected once, then cached).
 #[cfg(target_arch = "x86_64")]
 #[inline]

@@ -17,7 +17,7 @@ use crate::real::Real;
 use crate::series;
 
 #[cfg(target_arch = "x86_64")]
-use super::lanes::{F32x8, F64x4, Lanes};
+use super::lanes::Lanes;
 
 /// `Exp` of `n` tangents `[ρ, φ]` (`6n` values) into `n` SE(3) parameters
 /// `[q, t]` (`7n`): `Se::<So3>::exp` of each, vectorized where the CPU has
@@ -25,19 +25,7 @@ use super::lanes::{F32x8, F64x4, Lanes};
 /// Returns whether every entry of `tau` was finite.
 pub fn exp_many<T: Real>(tau: &[T], out: &mut [T]) -> bool {
     assert_eq!(tau.len() / 6, out.len() / 7);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let Some((tf, of)) = super::same_type::<T, f64>(tau, out) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { exp_avx2::<F64x4>(tf, of) };
-            }
-            if let Some((tf, of)) = super::same_type::<T, f32>(tau, out) {
-                // SAFETY: likewise.
-                return unsafe { exp_avx2::<F32x8>(tf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, exp_avx2(tau; out));
     crate::lie::exp_many_each::<crate::se3::Se3<T>>(tau, out)
 }
 
@@ -45,19 +33,7 @@ pub fn exp_many<T: Real>(tau: &[T], out: &mut [T]) -> bool {
 /// (`6n`): `Se::<So3>::log` of each, vectorized like [`exp_many`].
 pub fn log_many<T: Real>(x: &[T], out: &mut [T]) {
     assert_eq!(x.len() / 7, out.len() / 6);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let Some((xf, of)) = super::same_type::<T, f64>(x, out) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { log_avx2::<F64x4>(xf, of) };
-            }
-            if let Some((xf, of)) = super::same_type::<T, f32>(x, out) {
-                // SAFETY: likewise.
-                return unsafe { log_avx2::<F32x8>(xf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, log_avx2(x; out));
     crate::lie::log_many_each::<crate::se3::Se3<T>>(x, out)
 }
 

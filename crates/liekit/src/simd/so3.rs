@@ -17,7 +17,7 @@
 use crate::real::Real;
 
 #[cfg(target_arch = "x86_64")]
-use super::lanes::{F32x8, F64x4, Lanes};
+use super::lanes::Lanes;
 
 /// `Exp` of `n` rotation vectors `w` (`3n` values) into `n` quaternions
 /// `out` (`4n`): [`crate::so3::exp`] of each, vectorized where the CPU has
@@ -25,19 +25,7 @@ use super::lanes::{F32x8, F64x4, Lanes};
 /// loop. Returns whether every entry of `w` was finite.
 pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) -> bool {
     assert_eq!(w.len() / 3, out.len() / 4);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let Some((wf, of)) = super::same_type::<T, f64>(w, out) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { exp_avx2::<F64x4>(wf, of) };
-            }
-            if let Some((wf, of)) = super::same_type::<T, f32>(w, out) {
-                // SAFETY: likewise.
-                return unsafe { exp_avx2::<F32x8>(wf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, exp_avx2(w; out));
     for (x, o) in w.chunks_exact(3).zip(out.chunks_exact_mut(4)) {
         o.copy_from_slice(&crate::so3::exp(x.try_into().unwrap()));
     }
@@ -49,19 +37,7 @@ pub fn exp_many<T: Real>(w: &[T], out: &mut [T]) -> bool {
 /// [`exp_many`].
 pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
     assert_eq!(q.len() / 4, out.len() / 3);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let Some((qf, of)) = super::same_type::<T, f64>(q, out) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { log_avx2::<F64x4>(qf, of) };
-            }
-            if let Some((qf, of)) = super::same_type::<T, f32>(q, out) {
-                // SAFETY: likewise.
-                return unsafe { log_avx2::<F32x8>(qf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, log_avx2(q; out));
     for (x, o) in q.chunks_exact(4).zip(out.chunks_exact_mut(3)) {
         o.copy_from_slice(&crate::so3::log(x.try_into().unwrap()));
     }
@@ -182,19 +158,7 @@ unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
 /// on) is left to that function.
 pub fn from_matrix_many<T: Real>(m: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
     assert_eq!(m.len() / 9, out.len() / 4);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let Some((mf, of)) = super::same_type::<T, f64>(m, out) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { from_matrix_avx2::<F64x4>(mf, of) };
-            }
-            if let Some((mf, of)) = super::same_type::<T, f32>(m, out) {
-                // SAFETY: likewise.
-                return unsafe { from_matrix_avx2::<F32x8>(mf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, from_matrix_avx2(m; out));
     from_matrix_each(m, out, 0)
 }
 
@@ -336,25 +300,7 @@ unsafe fn from_matrix_avx2<V: Lanes>(
 pub fn act_many<T: Real>(q: &[T], p: &[T], out: &mut [T]) {
     assert_eq!(q.len() / 4, p.len() / 3);
     assert_eq!(p.len(), out.len());
-    #[cfg(target_arch = "x86_64")]
-    {
-        if super::has_avx2_fma() {
-            if let (Some((qf, of)), Some((pf, _))) = (
-                super::same_type::<T, f64>(q, out),
-                super::same_type::<T, f64>(p, &mut []),
-            ) {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { act_avx2::<F64x4>(qf, pf, of) };
-            }
-            if let (Some((qf, of)), Some((pf, _))) = (
-                super::same_type::<T, f32>(q, out),
-                super::same_type::<T, f32>(p, &mut []),
-            ) {
-                // SAFETY: likewise.
-                return unsafe { act_avx2::<F32x8>(qf, pf, of) };
-            }
-        }
-    }
+    super::on_lanes!(T, act_avx2(q, p; out));
     act_each(q, p, out);
 }
 
