@@ -671,7 +671,19 @@ fn right_jacobian_k<'py, G: LieGroup>(py: Python<'py>, _gid: u8, v: &Bound<'py, 
 where
     G::Scalar: Float,
 {
-    tangent_matrix::<G>(py, v, G::right_jacobian)
+    let z = dims::<G>();
+    let tv = Some("tangent vector");
+    un_blocks::<G::Scalar>(
+        py,
+        v,
+        "tangent vectors",
+        &z.d,
+        &z.dd,
+        None,
+        tv,
+        G::right_jacobian_many,
+    )
+    .map(|a| a.into_any())
 }
 fn right_jacobian_inv_k<'py, G: LieGroup>(
     py: Python<'py>,

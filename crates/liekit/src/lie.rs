@@ -111,6 +111,17 @@ pub trait LieGroup: Copy + Sized {
     fn exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
         exp_many_each::<Self>(tau, out)
     }
+    /// [`right_jacobian`](LieGroup::right_jacobian) of many tangents into
+    /// row-major matrices; whether every entry was finite. SO(3) runs a
+    /// vectorized kernel ([`crate::simd::so3::right_jacobian_many`], bits
+    /// that can differ in the last place); the default is the loop.
+    fn right_jacobian_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
+        let (d, j) = (Self::DOF, Self::Jacobian::LEN);
+        for (t, o) in tau.chunks_exact(d).zip(out.chunks_exact_mut(j)) {
+            o.copy_from_slice(Self::right_jacobian(Self::Tangent::from_slice(t)).as_ref());
+        }
+        crate::batch::first_non_finite(tau, d).is_none()
+    }
     /// [`exp`](LieGroup::exp) of one tangent as [`exp_many`](LieGroup::exp_many)
     /// computes it: the bits a batch gives that element.
     fn exp_as_batch(tau: &Self::Tangent) -> Self {

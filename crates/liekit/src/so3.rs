@@ -397,6 +397,9 @@ impl<T: Real> LieGroup for So3<T> {
     fn from_matrix_many(m: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
         crate::simd::so3::from_matrix_many(m, out)
     }
+    fn right_jacobian_many(tau: &[T], out: &mut [T]) -> bool {
+        crate::simd::so3::right_jacobian_many(tau, out)
+    }
     fn act_many(x: &[T], p: &[T], out: &mut [T]) {
         crate::simd::so3::act_many(x, p, out)
     }

@@ -63,7 +63,7 @@ unsafe fn load_k<V: Lanes, const K: usize>(p: *const V::S) -> [V; K] {
 /// The inverse of [`load_k`].
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn store_k<V: Lanes, const K: usize>(v: &[V; K], p: *mut V::S) {
+pub(crate) unsafe fn store_k<V: Lanes, const K: usize>(v: &[V; K], p: *mut V::S) {
     let mut tmp = [[V::S::ZERO; 8]; K];
     for k in 0..K {
         v[k].store(tmp[k].as_mut_ptr());
@@ -134,40 +134,50 @@ fn finite_unscaled<V: Lanes>(v: &[V], big: bool) -> V {
     ok
 }
 
+/// `so3::v_coeffs(θ)` lane by lane, given `sin(θ/2)`: `B =
+/// series::one_minus_cos_over_sq(θ) = ½ sinc²(θ/2)` and `C =
+/// series::x_minus_sin_over_cube(θ)` (its Taylor series below
+/// `SERIES_MAX`, `(θ − sin θ)/θ³` above: a second `sincos`, only for blocks
+/// with such a lane), and the lanes they hold exactly (θ ≤ `large_angle`,
+/// `sin θ` in range).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn v_coeffs_lanes<V: Lanes>(theta: V, sin_half: V) -> (V, V, V) {
+    let c = |v: f64| V::splat(v);
+    let eps4 = c(V::S::EPS_POW_QUARTER.to_f64());
+    let half = c(0.5);
+    let h = theta.mul(half);
+    let h2 = h.mul(h);
+    let sinc_ser = c(1.0)
+        .sub(h2.mul(c(1.0 / 6.0)))
+        .add(h2.mul(h2).mul(c(1.0 / 120.0)));
+    let sinc = sin_half.div(h).blend(sinc_ser, h.lt(eps4));
+    let b = half.mul(sinc).mul(sinc);
+    let t2 = theta.mul(theta);
+    let short = theta.lt(c(series::SERIES_MAX));
+    let mut cc = horner(&series::X_MINUS_SIN, t2);
+    let mut good = theta.le(c(series::large_angle::<V::S>().to_f64()));
+    if !short.all() {
+        let (sn, _, ok) = super::math::sincos(theta);
+        let closed = theta.sub(sn).div(t2.mul(theta));
+        cc = closed.blend(cc, short);
+        good = good.and(ok.or(short));
+    }
+    (b, cc, good)
+}
+
 /// [`exp_many`] in blocks; lanes outside the block's range element-wise.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn exp_avx2<V: Lanes>(tau: &[V::S], out: &mut [V::S]) -> bool {
-    let c = |v: f64| V::splat(v);
-    let eps4 = c(V::S::EPS_POW_QUARTER.to_f64());
-    let half = c(0.5);
     let mut finite = true;
     super::blocks(V::N, tau, 6, out, 7, V::S::ZERO, |pi, po| {
         let x: [V; 6] = load_k(pi);
         let rho = [x[0], x[1], x[2]];
         let phi = [x[3], x[4], x[5]];
         let e = super::so3::exp_lanes(phi);
-        let theta = e.theta;
-        // B = `series::one_minus_cos_over_sq`: ½ sinc²(θ/2)
-        let h = theta.mul(half);
-        let h2 = h.mul(h);
-        let sinc_ser = c(1.0)
-            .sub(h2.mul(c(1.0 / 6.0)))
-            .add(h2.mul(h2).mul(c(1.0 / 120.0)));
-        let sinc = e.sin_half.div(h).blend(sinc_ser, h.lt(eps4));
-        let b = half.mul(sinc).mul(sinc);
-        // C = `series::x_minus_sin_over_cube`
-        let t2 = theta.mul(theta);
-        let short = theta.lt(c(series::SERIES_MAX));
-        let mut cc = horner(&series::X_MINUS_SIN, t2);
-        let mut good = e.good.and(finite_unscaled(&rho, true));
-        good = good.and(theta.le(c(series::large_angle::<V::S>().to_f64())));
-        if !short.all() {
-            let (sn, _, ok) = super::math::sincos(theta);
-            let closed = theta.sub(sn).div(t2.mul(theta));
-            cc = closed.blend(cc, short);
-            good = good.and(ok.or(short));
-        }
+        let (b, cc, ok) = v_coeffs_lanes(e.theta, e.sin_half);
+        let good = e.good.and(ok).and(finite_unscaled(&rho, true));
         let t = v_apply(&phi, &rho, b, cc, false);
         let q = e.q;
         store_k(&[q[0], q[1], q[2], q[3], t[0], t[1], t[2]], po);

@@ -365,6 +365,64 @@ unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
     act_each(&q[4 * d..], &p[3 * d..], &mut out[3 * d..]);
 }
 
+/// [`crate::so3::right_jacobian`] of `n` rotation vectors (`3n` values)
+/// into `n` row-major 3×3 matrices (`9n`): `I − B [ω]× + C [ω]×²` with the
+/// element-wise operations in their order (`hat`, `mul3`, `lincomb3`), the
+/// coefficients `(B, C)` of `so3::v_coeffs` by blends of their series and
+/// closed forms, `sin` by [`super::math::sincos`] (so the bits can differ
+/// from the element-wise function's in the last place); lanes it cannot
+/// take (non-finite, rescaled norms, θ > `large_angle`) element-wise.
+/// Returns whether every entry of `w` was finite.
+pub fn right_jacobian_many<T: Real>(w: &[T], out: &mut [T]) -> bool {
+    assert_eq!(w.len() / 3, out.len() / 9);
+    super::on_lanes!(T, right_jacobian_avx2(w; out));
+    let mut finite = true;
+    for (x, o) in w.chunks_exact(3).zip(out.chunks_exact_mut(9)) {
+        let x: &[T; 3] = x.try_into().unwrap();
+        finite &= x.iter().all(|v| v.is_finite());
+        o.copy_from_slice(&crate::mat::flat3(&crate::so3::right_jacobian(x)));
+    }
+    finite
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn right_jacobian_avx2<V: Lanes>(w: &[V::S], out: &mut [V::S]) -> bool {
+    let mut finite = true;
+    let (zero, one) = (V::splat(0.0), V::splat(1.0));
+    super::blocks(V::N, w, 3, out, 9, V::S::ZERO, |pi, po| {
+        let v = V::load3(pi);
+        let e = exp_lanes(v);
+        let (b, c, ok) = super::se3::v_coeffs_lanes(e.theta, e.sin_half);
+        let neg = |x: V| x.xor(V::splat(-0.0));
+        // `hat(ω)` and `mul3(K, K)`, zeros included (their signs matter)
+        let k = [
+            [zero, neg(v[2]), v[1]],
+            [v[2], zero, neg(v[0])],
+            [neg(v[1]), v[0], zero],
+        ];
+        let nb = neg(b);
+        let mut m = [zero; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                let k2 = k[i][0]
+                    .mul(k[0][j])
+                    .add(k[i][1].mul(k[1][j]))
+                    .add(k[i][2].mul(k[2][j]));
+                let eye = if i == j { one } else { zero };
+                // `lincomb3`: ((0 + 1·I) + (−B)·K) + C·K²
+                m[3 * i + j] = zero.add(one.mul(eye)).add(nb.mul(k[i][j])).add(c.mul(k2));
+            }
+        }
+        super::se3::store_k(&m, po);
+        super::redo_lanes(e.good.and(ok), pi, po, |x: &[V::S; 3]| {
+            finite &= x.iter().all(|v| v.is_finite());
+            crate::mat::flat3(&crate::so3::right_jacobian(x))
+        });
+    });
+    finite
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -437,6 +495,45 @@ mod tests {
                     x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
                     "{n} f32: {x} {y}"
                 );
+            }
+        }
+    }
+
+    /// The vectorized right Jacobian is within 4 eps of the element-wise one
+    /// (their `sin` differ), for every remainder and angle range (the series
+    /// below 1.2e-4 and 2.5, the closed forms above, the large-angle
+    /// fallback), NaN input flagged; each element's bits do not depend on
+    /// its position in the batch.
+    #[test]
+    fn right_jacobian_many_near_elementwise() {
+        let mut s = 31u64;
+        for n in [0usize, 1, 3, 4, 5, 8, 9, 17, 203] {
+            let mut w: Vec<f64> = (0..3 * n).map(|_| 2.0 * lcg(&mut s)).collect();
+            for (k, x) in w.iter_mut().enumerate() {
+                *x *= [1.0, 1e-5, 1e-9, 3.0, 1e8][k / 3 % 5];
+            }
+            let mut a = vec![0.0; 9 * n];
+            assert!(right_jacobian_many(&w, &mut a));
+            for (x, o) in w.chunks_exact(3).zip(a.chunks_exact(9)) {
+                let want = crate::mat::flat3(&crate::so3::right_jacobian(x.try_into().unwrap()));
+                for (g, e) in o.iter().zip(&want) {
+                    assert!(
+                        (g - e).abs() <= 4.0 * f64::EPSILON * e.abs().max(1.0),
+                        "{n}: {g} {e}"
+                    );
+                }
+            }
+            if n > 1 {
+                let mut b = vec![0.0; 9 * (n - 1)];
+                right_jacobian_many(&w[3..], &mut b);
+                assert!(a[9..]
+                    .iter()
+                    .zip(&b)
+                    .all(|(x, y)| x.to_bits() == y.to_bits()));
+            }
+            if n > 4 {
+                w[4] = f64::NAN;
+                assert!(!right_jacobian_many(&w, &mut a));
             }
         }
     }
