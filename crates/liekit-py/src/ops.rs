@@ -134,7 +134,7 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
 /// vectorized [`LieGroup::exp_many`]; `f` returns whether its inputs were
 /// all finite, so that the check for `finite` costs no pass of its own.
 #[allow(clippy::too_many_arguments)]
-fn un_blocks<'py, T: Float>(
+fn un_blocks<'py, T: Float, const W: bool>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
     name: &str,
@@ -147,7 +147,7 @@ fn un_blocks<'py, T: Float>(
     let (la, lo) = (tail.iter().product(), out_tail.iter().product());
     un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
         let all = std::sync::atomic::AtomicBool::new(true);
-        batch::map_blocks::<T, false>(data, la, o, lo, |i, oc| {
+        batch::map_blocks::<T, W>(data, la, o, lo, |i, oc| {
             if !f(i, oc) {
                 all.store(false, std::sync::atomic::Ordering::Relaxed);
             }
@@ -543,7 +543,8 @@ where
 {
     let (_, tn) = names(gid);
     let z = dims::<G>();
-    un_blocks::<G::Scalar>(py, v, tn, &z.d, &z.p, None, Some(singular(tn)), G::exp_many).map(freeze)
+    un_blocks::<G::Scalar, false>(py, v, tn, &z.d, &z.p, None, Some(singular(tn)), G::exp_many)
+        .map(freeze)
 }
 
 /// "rotation vectors" → "rotation vector" (errors name one element).
@@ -569,7 +570,7 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un_blocks::<G::Scalar>(py, x, names(gid).0, &z.p, &z.d, out, None, |a, o| {
+    un_blocks::<G::Scalar, false>(py, x, names(gid).0, &z.p, &z.d, out, None, |a, o| {
         G::log_many(a, o);
         true
     })
@@ -673,7 +674,8 @@ where
 {
     let z = dims::<G>();
     let tv = Some("tangent vector");
-    un_blocks::<G::Scalar>(
+    // (`W`: the element-wise loops of the groups without a kernel stay AVX2-compiled)
+    un_blocks::<G::Scalar, true>(
         py,
         v,
         "tangent vectors",

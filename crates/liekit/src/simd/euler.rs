@@ -273,8 +273,8 @@ unsafe fn from_quat_avx2<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked
             [w(r[0]), w(r[1]), w(r[2]), w(r[3])]
         };
         let (ang, lk, ok) = angles4(seq, v, tol);
-        if let Some((of, _)) = super::same_type::<T, f64>(out, &mut []) {
-            F64x4::store3(ang, of.as_ptr().add(12 * b) as *mut f64);
+        if super::same_type::<T, f64>(&[], &mut []).is_some() {
+            F64x4::store3(ang, o as *mut f64);
         } else {
             let n = |x: F64x4| _mm256_cvtpd_ps(x.0);
             super::lanes::store3_ps([n(ang[0]), n(ang[1]), n(ang[2])], o as *mut f32);

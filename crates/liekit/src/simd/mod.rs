@@ -37,18 +37,25 @@ pub(crate) unsafe fn blocks<S: Copy>(
     pad: S,
     mut block: impl FnMut(*const S, *mut S),
 ) {
-    debug_assert!(n * a.max(b) <= 64);
-    let full = inp.len() / a / n;
+    // the padded block's buffers: 8 lanes of up to 9 values (a 3×3 matrix)
+    const CAP: usize = 72;
+    assert!(
+        n * a.max(b) <= CAP,
+        "simd::blocks: {n} lanes of {a} → {b} values exceed {CAP}"
+    );
+    let count = inp.len() / a;
+    assert!(out.len() / b >= count);
+    let full = count / n;
     for k in 0..full {
         block(inp.as_ptr().add(k * n * a), out.as_mut_ptr().add(k * n * b));
     }
-    let rest = inp.len() / a - full * n;
+    let rest = count - full * n;
     if rest > 0 {
-        let mut i = [pad; 64];
-        let mut o = [pad; 64];
-        i[..rest * a].copy_from_slice(&inp[full * n * a..]);
+        let mut i = [pad; CAP];
+        let mut o = [pad; CAP];
+        i[..rest * a].copy_from_slice(&inp[full * n * a..count * a]);
         block(i.as_ptr(), o.as_mut_ptr());
-        out[full * n * b..].copy_from_slice(&o[..rest * b]);
+        out[full * n * b..count * b].copy_from_slice(&o[..rest * b]);
     }
 }
 

@@ -45,7 +45,7 @@ pub fn log_many<T: Real>(q: &[T], out: &mut [T]) {
 
 /// `x² + y² + z² (+ …)` summed left to right, as [`crate::real::norm`]
 /// does, and whether `norm` would return its square root as is (the sum
-/// neither overflowed nor lost bits to underflow, or is zero).
+/// neither overflowed nor lost bits to underflow, or every component is zero).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 pub(crate) fn sum_sq<V: Lanes, const K: usize>(v: [V; K]) -> (V, V) {
@@ -57,7 +57,13 @@ pub(crate) fn sum_sq<V: Lanes, const K: usize>(v: [V; K]) -> (V, V) {
     let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
     let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
     let zero = V::splat(0.0);
-    let fast = t(small).lt(s).and(s.lt(t(big))).or(s.eq(zero));
+    // zero only when every component is (squares that underflow to zero
+    // are rescaled by `norm`)
+    let mut all_zero = v[0].eq(zero);
+    for x in &v[1..] {
+        all_zero = all_zero.and(x.eq(zero));
+    }
+    let fast = t(small).lt(s).and(s.lt(t(big))).or(all_zero);
     (s, fast)
 }
 
@@ -105,6 +111,8 @@ pub(crate) fn log_lanes<V: Lanes>([x, y, z, w]: [V; 4]) -> ([V; 3], V, V) {
     let c = |v: V::S| V::splat(v.to_f64());
     let one = V::S::ONE;
     let (s, fast) = sum_sq([x, y, z]);
+    // `atan2` takes finite arguments: an infinite or NaN `w` element-wise
+    let fast = fast.and(w.sub(w).eq(c(V::S::ZERO)));
     let n = s.sqrt();
     let aw = w.abs();
     // `series::atan_ratio(n, |w|)`, both branches
@@ -346,19 +354,23 @@ unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
                 .add(m[r][2].mul(pt[2]))
         };
         let o = [row(0), row(1), row(2)];
-        V::store3(o, out.as_mut_ptr().add(3 * n * b));
         let fin = |v: V| v.sub(v).eq(zero);
         let ok = fin(o[0]).and(fin(o[1])).and(fin(o[2]));
-        if !ok.all() {
-            let bad = !ok.bits();
-            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
-                let e = n * b + l;
-                act_each(
-                    &q[4 * e..4 * e + 4],
-                    &p[3 * e..3 * e + 3],
-                    &mut out[3 * e..3 * e + 3],
-                );
-            }
+        if ok.all() {
+            V::store3(o, out.as_mut_ptr().add(3 * n * b));
+            continue;
+        }
+        // the element-wise results first: `out` may be `p` itself (`out=`)
+        let bad = !ok.bits();
+        let mut fix = [[V::S::ZERO; 3]; 8];
+        for l in (0..n).filter(|l| bad & (1 << l) != 0) {
+            let e = n * b + l;
+            act_each(&q[4 * e..4 * e + 4], &p[3 * e..3 * e + 3], &mut fix[l]);
+        }
+        V::store3(o, out.as_mut_ptr().add(3 * n * b));
+        for l in (0..n).filter(|l| bad & (1 << l) != 0) {
+            let e = n * b + l;
+            out[3 * e..3 * e + 3].copy_from_slice(&fix[l]);
         }
     }
     let d = n * full;
@@ -534,6 +546,45 @@ mod tests {
             if n > 4 {
                 w[4] = f64::NAN;
                 assert!(!right_jacobian_many(&w, &mut a));
+            }
+            // float32: eight lanes of nine outputs (the padded block's largest)
+            let w32: Vec<f32> = w.iter().map(|&x| x as f32).collect();
+            let mut a32 = vec![0.0f32; 9 * n];
+            right_jacobian_many(&w32, &mut a32);
+            for (x, o) in w32.chunks_exact(3).zip(a32.chunks_exact(9)) {
+                let want = crate::mat::flat3(&crate::so3::right_jacobian(x.try_into().unwrap()));
+                for (g, e) in o.iter().zip(&want) {
+                    let tol = 4.0 * f32::EPSILON * e.abs().max(1.0);
+                    assert!(
+                        (g - e).abs() <= tol || (g.is_nan() && e.is_nan()),
+                        "{n} f32: {g} {e}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Inputs `log` must leave to the element-wise function: an infinite or
+    /// NaN scalar part, and a vector part whose squares underflow to zero.
+    #[test]
+    fn log_many_edge_lanes_match_elementwise() {
+        let q: Vec<f64> = [
+            [0.6, 0.0, 0.0, f64::INFINITY],
+            [1e-170, 0.0, 0.0, 1e-300],
+            [0.0, 0.0, 0.0, 1.0],
+            [0.5, -0.5, 0.5, f64::NAN],
+            [0.0, 0.0, 0.0, -1.0],
+        ]
+        .concat();
+        let mut a = vec![0.0; 15];
+        log_many(&q, &mut a);
+        for (e, o) in q.chunks_exact(4).zip(a.chunks_exact(3)) {
+            let want = crate::so3::log(e.try_into().unwrap());
+            for (g, w) in o.iter().zip(&want) {
+                assert!(
+                    g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                    "{e:?}: {g} {w}"
+                );
             }
         }
     }
