@@ -123,8 +123,10 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
     f: impl Fn(&A) -> O + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     // (`f` cannot tell whether its inputs were finite: `false` has them checked)
-    un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
-        batch::map_arrays::<T, A, O, W>(data, o, f);
+    un_blocks::<T, W>(py, x, name, tail, out_tail, out, finite, |i, o| {
+        for (x, oc) in i.chunks_exact(A::LEN).zip(o.chunks_exact_mut(O::LEN)) {
+            f(A::from_slice(x)).write_to(oc);
+        }
         false
     })
 }
@@ -133,6 +135,11 @@ pub(crate) fn un<'py, T: Float, A: Array<T>, O: Array<T>, const W: bool>(
 /// contiguous ranges (`tail`'s and `out_tail`'s sizes per element), e.g. a
 /// vectorized [`LieGroup::exp_many`]; `f` returns whether its inputs were
 /// all finite, so that the check for `finite` costs no pass of its own.
+///
+/// With `finite` (the name of the inputs for the error), a non-finite input
+/// is an error naming the first one, found after the pass when `f` reports
+/// one (before it when writing into the caller's `out`, which then stays
+/// untouched).
 #[allow(clippy::too_many_arguments)]
 fn un_blocks<'py, T: Float, const W: bool>(
     py: Python<'py>,
@@ -144,47 +151,24 @@ fn un_blocks<'py, T: Float, const W: bool>(
     finite: Option<&str>,
     f: impl Fn(&[T], &mut [T]) -> bool + Sync + Send,
 ) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    let (la, lo) = (tail.iter().product(), out_tail.iter().product());
-    un_with(py, x, name, tail, out_tail, out, finite, |data, o| {
-        let all = std::sync::atomic::AtomicBool::new(true);
-        batch::map_blocks::<T, W>(data, la, o, lo, |i, oc| {
-            if !f(i, oc) {
-                all.store(false, std::sync::atomic::Ordering::Relaxed);
-            }
-        });
-        all.into_inner()
-    })
-}
-
-/// The input checks and output of [`un`] and [`un_blocks`] around
-/// `body(inputs, outputs)`, which returns whether the inputs were all
-/// finite: with `finite` (the name of the inputs for the error), a
-/// non-finite input is an error naming the first one, found after the
-/// pass (before it when writing into the caller's `out`, which then stays
-/// untouched).
-#[allow(clippy::too_many_arguments)]
-fn un_with<'py, T: Float>(
-    py: Python<'py>,
-    x: &Bound<'py, PyAny>,
-    name: &str,
-    tail: &[usize],
-    out_tail: &[usize],
-    out: Option<&Bound<'py, PyAny>>,
-    finite: Option<&str>,
-    body: impl FnOnce(&[T], &mut [T]) -> bool + Send,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
     let inp = Input::<T>::new(x, name, tail)?;
-    let width = tail.iter().product();
+    let (la, lo) = (tail.iter().product(), out_tail.iter().product());
     if let (Some(what), Some(_)) = (finite, out) {
-        crate::check_finite(what, &inp, width)?;
+        crate::check_finite(what, &inp, la)?;
     }
     let out = out_array::<T>(py, out, inp.batch, out_tail, &[inp.arr.as_any()])?;
     let o = out_slice(&out);
     let data = inp.data();
-    if !run(py, inp.len(), || body(data, o)) {
-        if let Some(what) = finite {
-            crate::check_finite(what, &inp, width)?;
-        }
+    let all = std::sync::atomic::AtomicBool::new(true);
+    run(py, inp.len(), || {
+        batch::map_blocks::<T, W>(data, la, o, lo, |i, oc| {
+            if !f(i, oc) {
+                all.store(false, std::sync::atomic::Ordering::Relaxed);
+            }
+        })
+    });
+    if let (false, Some(what)) = (all.into_inner(), finite) {
+        crate::check_finite(what, &inp, la)?;
     }
     Ok(out)
 }

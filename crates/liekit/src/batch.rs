@@ -582,13 +582,13 @@ pub fn map_arrays<T: Real, A: Array<T>, O: Array<T>, const W: bool>(
     f: impl Fn(&A) -> O + Sync,
 ) {
     let (la, lo) = (A::LEN, O::LEN);
-    assert_eq!(inp.len() / la, out.len() / lo);
-    for_ranges::<T, W>(
+    map_blocks::<T, W>(
+        inp,
+        la,
         out,
         lo,
         #[inline(always)]
-        |start, o| {
-            let i = &inp[start * la..start * la + o.len() / lo * la];
+        |i, o| {
             for (x, oc) in i.chunks_exact(la).zip(o.chunks_exact_mut(lo)) {
                 f(A::from_slice(x)).write_to(oc);
             }
