@@ -1,5 +1,5 @@
 """Edge cases of the vectorized kernels (``liekit::simd``) through the Python
-API: in-place ``act`` with points whose products overflow or are not finite
+API: in-place ``act`` (SO(3) and SE(3)) with points whose products overflow or are not finite
 (the element-wise results are computed before the block is stored), and every
 batch remainder of the float32 right Jacobian (eight lanes of nine outputs)
 against the float64 result."""
@@ -9,19 +9,23 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from liekit import SO3
+from liekit import SE3, SO3
 
 
+@pytest.mark.parametrize("group", [SO3, SE3])
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-def test_act_in_place_with_non_finite_points_equals_act(dtype):
+def test_act_in_place_with_non_finite_points_equals_act(group, dtype):
     rng = np.random.default_rng(0)
-    r = SO3.exp(rng.normal(size=(11, 3)).astype(dtype))
+    r = group.exp(rng.normal(size=(11, group.dof)).astype(dtype))
     p = rng.normal(size=(11, 3)).astype(dtype)
     big = np.finfo(dtype).max
     p[0] = [np.inf, 0, 0]
     p[3] = [big, big, -big]
     p[9] = [np.nan, 1, 2]
     want = r.act(p)
+    # each element alone (the element-wise function) gives the kernel's bits
+    one = np.stack([r[i].act(p[i]) for i in range(11)])
+    np.testing.assert_array_equal(one, want)
     got = r.act(p, out=p)
     assert got is p
     np.testing.assert_array_equal(got, want)

@@ -157,15 +157,7 @@ pub trait LieGroup: Copy + Sized {
     /// with the bits of `act`. SO(3) runs a vectorized kernel
     /// ([`crate::simd::so3::act_many`]); the default is the loop.
     fn act_many(x: &[Self::Scalar], p: &[Self::Scalar], out: &mut [Self::Scalar]) {
-        let (d, k) = (Self::POINT_DIM, Self::PARAMS);
-        for ((e, v), o) in x
-            .chunks_exact(k)
-            .zip(p.chunks_exact(d))
-            .zip(out.chunks_exact_mut(d))
-        {
-            let g = Self::from_params_unchecked(Self::Params::from_slice(e));
-            o.copy_from_slice(g.act(Self::Point::from_slice(v)).as_ref());
-        }
+        act_many_each::<Self>(x, p, out)
     }
     /// [`act_prepared`](LieGroup::act_prepared) on many points stored one
     /// after the other (`p.len() = out.len() = POINT_DIM · n`), each followed
@@ -575,6 +567,20 @@ pub fn exp_many_each<G: LieGroup>(tau: &[G::Scalar], out: &mut [G::Scalar]) -> b
         o.copy_from_slice(G::exp(G::Tangent::from_slice(t)).params().as_ref());
     }
     crate::batch::first_non_finite(tau, d).is_none()
+}
+
+/// The loop of [`LieGroup::act_many`]: [`LieGroup::act`] of each element on
+/// its point.
+pub fn act_many_each<G: LieGroup>(x: &[G::Scalar], p: &[G::Scalar], out: &mut [G::Scalar]) {
+    let (d, k) = (G::POINT_DIM, G::PARAMS);
+    for ((e, v), o) in x
+        .chunks_exact(k)
+        .zip(p.chunks_exact(d))
+        .zip(out.chunks_exact_mut(d))
+    {
+        let g = G::from_params_unchecked(G::Params::from_slice(e));
+        o.copy_from_slice(g.act(G::Point::from_slice(v)).as_ref());
+    }
 }
 
 /// The loop of [`LieGroup::log_many`]: [`LieGroup::log`] of each element.

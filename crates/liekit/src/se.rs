@@ -90,6 +90,11 @@ pub trait SeRotation: LieGroup {
     fn se_exp_many(tau: &[Self::Scalar], out: &mut [Self::Scalar]) -> bool {
         crate::lie::exp_many_each::<Se<Self>>(tau, out)
     }
+    /// [`LieGroup::act_many`] of [`Se<Self>`]: the loop by default; SO(3)
+    /// runs a vectorized kernel ([`crate::simd::se3::act_many`]).
+    fn se_act_many(x: &[Self::Scalar], p: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        crate::lie::act_many_each::<Se<Self>>(x, p, out)
+    }
     /// [`LieGroup::log_many`] of [`Se<Self>`] likewise
     /// ([`crate::simd::se3::log_many`] for SO(3)).
     fn se_log_many(x: &[Self::Scalar], out: &mut [Self::Scalar]) {
@@ -327,6 +332,10 @@ impl<R: SeRotation> LieGroup for Se<R> {
     /// [`SeRotation::se_exp_many`] (vectorized for SE(3)).
     fn exp_many(tau: &[R::Scalar], out: &mut [R::Scalar]) -> bool {
         R::se_exp_many(tau, out)
+    }
+    /// [`SeRotation::se_act_many`] (vectorized for SE(3)).
+    fn act_many(x: &[R::Scalar], p: &[R::Scalar], out: &mut [R::Scalar]) {
+        R::se_act_many(x, p, out)
     }
     /// [`SeRotation::se_log_many`] (vectorized for SE(3)).
     fn log_many(x: &[R::Scalar], out: &mut [R::Scalar]) {

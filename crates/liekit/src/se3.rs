@@ -394,6 +394,9 @@ impl<T: Real> SeRotation for So3<T> {
     fn se_log_many(x: &[T], out: &mut [T]) {
         crate::simd::se3::log_many(x, out)
     }
+    fn se_act_many(x: &[T], p: &[T], out: &mut [T]) {
+        crate::simd::se3::act_many(x, p, out)
+    }
     #[inline(always)]
     fn v_inv_times(phi: &[T; 3], t: &[T; 3]) -> [T; 3] {
         v_inv_times(phi, t)

@@ -37,6 +37,28 @@ pub fn log_many<T: Real>(x: &[T], out: &mut [T]) {
     crate::lie::log_many_each::<crate::se3::Se3<T>>(x, out)
 }
 
+/// `Se::<So3>::act` of `n` elements (`7n` values) each on its point (`3n`)
+/// into `out` (`3n`), with its bits: [`super::so3::act_many`]'s rotation
+/// lanes, then `+ t`. A lane whose result is not finite is computed by the
+/// element-wise function (its rescaled rotation).
+pub fn act_many<T: Real>(x: &[T], p: &[T], out: &mut [T]) {
+    assert_eq!(x.len() / 7, p.len() / 3);
+    assert_eq!(p.len(), out.len());
+    super::on_lanes!(T, act_avx2(x, p; out));
+    act_each(x, p, out);
+}
+
+/// The element-wise loop (`Se::<So3>::act` of each).
+fn act_each<T: Real>(x: &[T], p: &[T], out: &mut [T]) {
+    crate::lie::act_many_each::<crate::se3::Se3<T>>(x, p, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn act_avx2<V: Lanes>(x: &[V::S], p: &[V::S], out: &mut [V::S]) {
+    super::so3::act_pairs::<V, 7>(x, p, out, act_each);
+}
+
 /// The element-wise `Exp` (`Se::<So3>::exp`) of one tangent.
 #[cfg(target_arch = "x86_64")]
 fn exp_one<T: Real>(tau: &[T; 6]) -> [T; 7] {
@@ -52,7 +74,7 @@ fn log_one<T: Real>(x: &[T; 7]) -> [T; 6] {
 /// `K` interleaved values of each of the `N` elements at `p` as `K` lanes.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn load_k<V: Lanes, const K: usize>(p: *const V::S) -> [V; K] {
+pub(crate) unsafe fn load_k<V: Lanes, const K: usize>(p: *const V::S) -> [V; K] {
     let mut v = [V::splat(0.0); K];
     for (k, x) in v.iter_mut().enumerate() {
         *x = V::load_strided(p.add(k), K);

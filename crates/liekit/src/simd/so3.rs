@@ -312,48 +312,68 @@ pub fn act_many<T: Real>(q: &[T], p: &[T], out: &mut [T]) {
     act_each(q, p, out);
 }
 
+/// The element-wise loop (`quat::rotate` of each, through `So3::act`).
 fn act_each<T: Real>(q: &[T], p: &[T], out: &mut [T]) {
-    for ((e, v), o) in q
-        .chunks_exact(4)
-        .zip(p.chunks_exact(3))
-        .zip(out.chunks_exact_mut(3))
-    {
-        o.copy_from_slice(&crate::quat::rotate(
-            e.try_into().unwrap(),
-            v.try_into().unwrap(),
-        ));
-    }
+    crate::lie::act_many_each::<crate::so3::So3<T>>(q, p, out)
 }
 
+/// `quat::rotate` of the quaternion lanes `[x, y, z, w]` on the point lanes,
+/// with its operations in its order: `quat::rotation_matrix_for_act`, then
+/// `quat::mat_vec`.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
+#[inline(always)]
+pub(crate) fn rotate_lanes<V: Lanes>([x, y, z, w]: [V; 4], pt: [V; 3]) -> [V; 3] {
+    let two = V::splat(2.0);
+    // `quat::rotation_matrix_for_act`
+    let (xx, yy, zz, ww) = (x.mul(x), y.mul(y), z.mul(z), w.mul(w));
+    let inv = two.sub(xx.add(yy).add(zz.add(ww)));
+    let (xi, yi, zi) = (x.add(x).mul(inv), y.add(y).mul(inv), z.add(z).mul(inv));
+    let (xy, xz, yz) = (x.mul(yi), x.mul(zi), y.mul(zi));
+    let (wx, wy, wz) = (w.mul(xi), w.mul(yi), w.mul(zi));
+    let m = [
+        [ww.add(xx).sub(yy.add(zz)).mul(inv), xy.sub(wz), xz.add(wy)],
+        [xy.add(wz), ww.add(yy).sub(xx.add(zz)).mul(inv), yz.sub(wx)],
+        [xz.sub(wy), yz.add(wx), ww.add(zz).sub(xx.add(yy)).mul(inv)],
+    ];
+    // `quat::mat_vec`
+    let row = |r: usize| {
+        m[r][0]
+            .mul(pt[0])
+            .add(m[r][1].mul(pt[1]))
+            .add(m[r][2].mul(pt[2]))
+    };
+    [row(0), row(1), row(2)]
+}
+
+/// The element-wise pairs kernel shared by SO(3) and SE(3) `act`: `K`
+/// parameters per element (the quaternion first, then, for `K = 7`, the
+/// translation added to the rotated point), three values per point. A lane
+/// whose result is not finite is computed by `each` (the element-wise
+/// function's rescaled path) from its own parameters and point.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) unsafe fn act_pairs<V: Lanes, const K: usize>(
+    x: &[V::S],
+    p: &[V::S],
+    out: &mut [V::S],
+    each: impl Fn(&[V::S], &[V::S], &mut [V::S]),
+) {
     let n = V::N;
     let full = p.len() / 3 / n;
-    let two = V::splat(2.0);
     let zero = V::splat(0.0);
     for b in 0..full {
-        let [x, y, z, w] = V::load4(q.as_ptr().add(4 * n * b));
-        let pt = V::load3(p.as_ptr().add(3 * n * b));
-        // `quat::rotation_matrix_for_act`
-        let (xx, yy, zz, ww) = (x.mul(x), y.mul(y), z.mul(z), w.mul(w));
-        let inv = two.sub(xx.add(yy).add(zz.add(ww)));
-        let (xi, yi, zi) = (x.add(x).mul(inv), y.add(y).mul(inv), z.add(z).mul(inv));
-        let (xy, xz, yz) = (x.mul(yi), x.mul(zi), y.mul(zi));
-        let (wx, wy, wz) = (w.mul(xi), w.mul(yi), w.mul(zi));
-        let m = [
-            [ww.add(xx).sub(yy.add(zz)).mul(inv), xy.sub(wz), xz.add(wy)],
-            [xy.add(wz), ww.add(yy).sub(xx.add(zz)).mul(inv), yz.sub(wx)],
-            [xz.sub(wy), yz.add(wx), ww.add(zz).sub(xx.add(yy)).mul(inv)],
-        ];
-        // `quat::mat_vec`
-        let row = |r: usize| {
-            m[r][0]
-                .mul(pt[0])
-                .add(m[r][1].mul(pt[1]))
-                .add(m[r][2].mul(pt[2]))
+        let px = x.as_ptr().add(K * n * b);
+        let (q, t) = if K == 4 {
+            (V::load4(px), None)
+        } else {
+            let v = super::se3::load_k::<V, 7>(px);
+            ([v[0], v[1], v[2], v[3]], Some([v[4], v[5], v[6]]))
         };
-        let o = [row(0), row(1), row(2)];
+        let mut o = rotate_lanes(q, V::load3(p.as_ptr().add(3 * n * b)));
+        if let Some(t) = t {
+            // `Se::act`: the rotated point plus the translation
+            o = [o[0].add(t[0]), o[1].add(t[1]), o[2].add(t[2])];
+        }
         let fin = |v: V| v.sub(v).eq(zero);
         let ok = fin(o[0]).and(fin(o[1])).and(fin(o[2]));
         if ok.all() {
@@ -365,7 +385,7 @@ unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
         let mut fix = [[V::S::ZERO; 3]; 8];
         for l in (0..n).filter(|l| bad & (1 << l) != 0) {
             let e = n * b + l;
-            act_each(&q[4 * e..4 * e + 4], &p[3 * e..3 * e + 3], &mut fix[l]);
+            each(&x[K * e..K * e + K], &p[3 * e..3 * e + 3], &mut fix[l]);
         }
         V::store3(o, out.as_mut_ptr().add(3 * n * b));
         for l in (0..n).filter(|l| bad & (1 << l) != 0) {
@@ -374,7 +394,13 @@ unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
         }
     }
     let d = n * full;
-    act_each(&q[4 * d..], &p[3 * d..], &mut out[3 * d..]);
+    each(&x[K * d..], &p[3 * d..], &mut out[3 * d..]);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
+    act_pairs::<V, 4>(q, p, out, act_each);
 }
 
 /// [`crate::so3::right_jacobian`] of `n` rotation vectors (`3n` values)
@@ -471,16 +497,51 @@ mod tests {
         }
     }
 
-    /// The vectorized act of element-wise pairs gives `quat::rotate`'s bits,
-    /// for every remainder, with overflowing and non-finite points.
+    /// The vectorized act of element-wise pairs gives `quat::rotate`'s bits
+    /// (SO(3)) and `Se::act`'s (SE(3), through [`super::super::se3::act_many`]),
+    /// for every remainder, with overflowing and non-finite points and
+    /// translations.
     #[test]
     fn act_many_matches_elementwise_bits() {
+        use crate::lie::LieGroup;
+        fn same<T: Real>(a: &[T], b: &[T], what: &str) {
+            for (x, y) in a.iter().zip(b) {
+                assert!(
+                    x.to_f64().to_bits() == y.to_f64().to_bits() || (x.is_nan() && y.is_nan()),
+                    "{what}: {x:?} {y:?}"
+                );
+            }
+        }
+        fn check<T: Real>(q: &[T], x: &[T], p: &[T], n: usize) {
+            let (mut a, mut b) = (vec![T::ZERO; 3 * n], vec![T::ZERO; 3 * n]);
+            act_many(q, p, &mut a);
+            act_each(q, p, &mut b);
+            same(&a, &b, &format!("SO3 {n}"));
+            super::super::se3::act_many(x, p, &mut a);
+            for ((e, v), o) in x
+                .chunks_exact(7)
+                .zip(p.chunks_exact(3))
+                .zip(b.chunks_exact_mut(3))
+            {
+                let g = crate::se3::Se3::<T>::from_params_unchecked(e.try_into().unwrap());
+                o.copy_from_slice(&g.act(v.try_into().unwrap()));
+            }
+            same(&a, &b, &format!("SE3 {n}"));
+        }
         let mut s = 21u64;
-        for n in [0usize, 1, 3, 4, 5, 8, 9, 17, 203] {
-            let mut q = Vec::new();
-            for _ in 0..n {
+        for n in [0usize, 1, 3, 4, 5, 7, 8, 9, 17, 203] {
+            let (mut q, mut x) = (Vec::new(), Vec::new());
+            for k in 0..n {
                 let w = [lcg(&mut s) * 3.0, lcg(&mut s) * 3.0, lcg(&mut s) * 3.0];
-                q.extend_from_slice(&crate::so3::exp(&w));
+                let e = crate::so3::exp(&w);
+                q.extend_from_slice(&e);
+                x.extend_from_slice(&e);
+                let t = match k {
+                    13 => [1e308, 0.0, 0.0],
+                    14 => [f64::INFINITY, 0.0, 0.0],
+                    _ => [10.0 * lcg(&mut s), 10.0 * lcg(&mut s), 10.0 * lcg(&mut s)],
+                };
+                x.extend_from_slice(&t);
             }
             let mut p: Vec<f64> = (0..3 * n).map(|_| 1e3 * lcg(&mut s)).collect();
             if n > 9 {
@@ -488,26 +549,9 @@ mod tests {
                 p[7] = f64::INFINITY;
                 p[11] = f64::NAN;
             }
-            let (mut a, mut b) = (vec![0.0; 3 * n], vec![0.0; 3 * n]);
-            act_many(&q, &p, &mut a);
-            act_each(&q, &p, &mut b);
-            for (x, y) in a.iter().zip(&b) {
-                assert!(
-                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
-                    "{n}: {x} {y}"
-                );
-            }
-            let q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
-            let p32: Vec<f32> = p.iter().map(|&x| x as f32).collect();
-            let (mut a, mut b) = (vec![0.0f32; 3 * n], vec![0.0f32; 3 * n]);
-            act_many(&q32, &p32, &mut a);
-            act_each(&q32, &p32, &mut b);
-            for (x, y) in a.iter().zip(&b) {
-                assert!(
-                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
-                    "{n} f32: {x} {y}"
-                );
-            }
+            check(&q, &x, &p, n);
+            let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+            check(&f32s(&q), &f32s(&x), &f32s(&p), n);
         }
     }
 
