@@ -87,3 +87,37 @@ def test_signed_zeros_axes_and_nan_as_c99(dtype):
     )
     nan = np.array([np.nan, 1.0], dtype)
     assert np.isnan(_run(nan, nan[::-1].copy())).all()
+
+
+@pytest.mark.skipif(ATAN2 is None, reason="this build has no simd_atan2")
+def test_coarse_float32_grade_everywhere():
+    """``atan2_coarse`` (float64 lanes, float32 grade, float32 ``as_euler``'s
+    three angles): relative error < 3e-13 over the same points (magnitudes
+    1e±300, the breakpoints tan(π/8) and 1 and their neighbours, near the
+    axes, every quadrant); the signed zeros, axes and NaN as C99."""
+    rng = np.random.default_rng(5)
+    y, x = _points(rng, 2000)
+    r = ATAN2(y, x, coarse=True)
+    if r is None:
+        pytest.skip("this CPU has no AVX2 + FMA")
+    got = np.asarray(r)
+    mp.mp.dps = 40
+    rel = np.array(
+        [
+            float(abs(mp.mpf(g) - e) / abs(e)) if e != 0 else abs(g)
+            for a, b, g in zip(y.tolist(), x.tolist(), got.tolist(), strict=True)
+            for e in [mp.atan2(mp.mpf(a), mp.mpf(b))]
+        ]
+    )
+    print(f"coarse: max relative error {rel.max():.2e}")
+    assert rel.max() < 3e-13, (rel.max(), y[np.argmax(rel)], x[np.argmax(rel)])
+    vals = [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324, 1e300, -1e300, 2.5]
+    yy, xx = (a.ravel() for a in np.meshgrid(vals, vals))
+    got, want = np.asarray(ATAN2(yy, xx, coarse=True)), np.arctan2(yy, xx)
+    np.testing.assert_allclose(got, want, rtol=3e-13, atol=0)
+    zero = (yy == 0) | (xx == 0)
+    assert np.array_equal(got[zero], want[zero])
+    assert (np.signbit(got[zero]) == np.signbit(want[zero])).all()
+    nan = np.asarray(ATAN2(np.array([np.nan, 1.0]), np.array([1.0, np.nan]), coarse=True))
+    assert np.isnan(nan).all()
+    assert ATAN2(np.ones(2, np.float32), np.ones(2, np.float32), coarse=True) is None

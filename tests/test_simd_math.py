@@ -83,3 +83,36 @@ def test_signed_zero_and_out_of_range_lanes(dtype):
     s, c, ok = _run(x)
     assert np.signbit(s[:2]).tolist() == [False, True] and (s[:2] == 0).all() and (c[:2] == 1).all()
     assert ok.tolist() == [True, True, True, False, False, False, False, False]
+
+
+def _abs_errors(x, got, fn):
+    """|got − f(x)| (absolute: the coarse kernel's results are rounded to
+    float32 by its callers, where the quaternion's norm sets the scale)."""
+    mp.mp.dps = 40
+    pairs = zip(x.tolist(), got.tolist(), strict=True)
+    return np.array([float(abs(mp.mpf(g) - fn(mp.mpf(a)))) for a, g in pairs])
+
+
+def test_coarse_float32_grade_everywhere():
+    """``sincos_coarse`` (float64 lanes, float32 grade, float32 ``from_euler``'s
+    half angles): absolute error < 3e-14 over its whole range — random, tiny,
+    up to the end of its reduction (the float32 kernel's), the multiples of
+    π/4 and their neighbours — signed zeros kept, lanes beyond the range
+    flagged."""
+    rng = np.random.default_rng(11)
+    x = _points(rng, np.float64, 1500)
+    x = x[np.abs(x) <= LIMIT[np.float32]]
+    r = SINCOS(np.ascontiguousarray(x), coarse=True)
+    if r is None:
+        pytest.skip("this CPU has no AVX2 + FMA")
+    s, c, ok = (np.asarray(a) for a in r)
+    assert ok.all(), x[~ok]
+    es, ec = _abs_errors(x, s, mp.sin), _abs_errors(x, c, mp.cos)
+    print(f"coarse: sin max {es.max():.2e}, cos max {ec.max():.2e} (absolute)")
+    assert es.max() < 3e-14 and ec.max() < 3e-14, (es.max(), ec.max())
+    lim = LIMIT[np.float32]
+    z = np.array([0.0, -0.0, lim * 0.999, lim * 1.01, -lim * 1.01, np.inf, np.nan])
+    s, c, ok = (np.asarray(a) for a in SINCOS(z, coarse=True))
+    assert np.signbit(s[:2]).tolist() == [False, True] and (c[:2] == 1).all()
+    assert ok.tolist() == [True, True, True, False, False, False, False]
+    assert SINCOS(np.zeros(3, np.float32), coarse=True) is None

@@ -520,45 +520,60 @@ fn jacobian_coefficients<'py>(
 
 /// `atan2(y, x)` by the vectorized kernel the Euler angles and SO(3)'s `log`
 /// use (`liekit::simd::atan2_each`), for `y`, `x` float64 or float32 `(n,)`
-/// of one dtype; `None` where the CPU lacks AVX2 and FMA (exposed so the
+/// of one dtype; with `coarse`, the float32-grade float64 kernel float32
+/// `as_euler` uses (float64 only). `None` where the CPU lacks AVX2 and FMA
+/// (or for float32 `coarse`) (exposed so the
 /// test suite can check it against a high-precision reference).
 #[pyfunction]
+#[pyo3(signature = (y, x, coarse = false))]
 fn simd_atan2<'py>(
     py: Python<'py>,
     y: &Bound<'py, PyAny>,
     x: &Bound<'py, PyAny>,
+    coarse: bool,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
-    fn go<'py, T: Float>(py: Python<'py>, y: &[T], x: &[T]) -> PyResult<Option<Bound<'py, PyAny>>> {
+    fn go<'py, T: Float>(
+        py: Python<'py>,
+        y: &[T],
+        x: &[T],
+        coarse: bool,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
         if y.len() != x.len() {
             return Err(PyValueError::new_err("y and x must have the same length"));
         }
-        Ok(liekit::simd::atan2_each(y, x).map(|r| numpy::PyArray1::from_vec(py, r).into_any()))
+        Ok(liekit::simd::atan2_each(y, x, coarse)
+            .map(|r| numpy::PyArray1::from_vec(py, r).into_any()))
     }
     if let (Ok(a), Ok(b)) = (
         y.extract::<numpy::PyReadonlyArray1<'py, f64>>(),
         x.extract::<numpy::PyReadonlyArray1<'py, f64>>(),
     ) {
-        return go(py, a.as_slice()?, b.as_slice()?);
+        return go(py, a.as_slice()?, b.as_slice()?, coarse);
     }
     let a = y.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
     let b = x.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
-    go(py, a.as_slice()?, b.as_slice()?)
+    go(py, a.as_slice()?, b.as_slice()?, coarse)
 }
 
 /// `(sin x, cos x, in_range)` by the vectorized kernel SO(3)'s `exp` uses
-/// (`liekit::simd::sincos_each`), for `x` float64 or float32 `(n,)`; `None`
-/// where the CPU lacks AVX2 and FMA (exposed so the test suite can check it
+/// (`liekit::simd::sincos_each`), for `x` float64 or float32 `(n,)`; with
+/// `coarse`, the float32-grade float64 kernel float32 `from_euler` uses
+/// (float64 `x` only). `None` where the CPU lacks AVX2 and FMA (or for
+/// float32 `coarse`) (exposed so the test suite can check it
 /// against a high-precision reference).
 #[pyfunction]
+#[pyo3(signature = (x, coarse = false))]
 fn simd_sincos<'py>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
+    coarse: bool,
 ) -> PyResult<Option<Bound<'py, pyo3::types::PyTuple>>> {
     fn go<'py, T: Float>(
         py: Python<'py>,
         x: &[T],
+        coarse: bool,
     ) -> PyResult<Option<Bound<'py, pyo3::types::PyTuple>>> {
-        let Some(r) = liekit::simd::sincos_each(x) else {
+        let Some(r) = liekit::simd::sincos_each(x, coarse) else {
             return Ok(None);
         };
         let s = numpy::PyArray1::from_iter(py, r.iter().map(|v| v.0));
@@ -570,10 +585,10 @@ fn simd_sincos<'py>(
         )?))
     }
     if let Ok(a) = x.extract::<numpy::PyReadonlyArray1<'py, f64>>() {
-        return go(py, a.as_slice()?);
+        return go(py, a.as_slice()?, coarse);
     }
     let a = x.extract::<numpy::PyReadonlyArray1<'py, f32>>()?;
-    go(py, a.as_slice()?)
+    go(py, a.as_slice()?, coarse)
 }
 
 /// Sets the number of threads large batches use (1 = single-threaded).

@@ -853,14 +853,21 @@ fn compose_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    pair::<G, G::Params>(
+    type Never<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
+    let pn = names(gid).0;
+    let p = [G::PARAMS];
+    bin_prepared::<G::Scalar, G::Params, G::Params, G::Params, G::Params, true>(
         py,
-        gid,
-        a,
-        b,
-        &[G::PARAMS],
+        (a, pn, &p),
+        (b, pn, &p),
+        &p,
+        None,
+        None,
         #[inline(always)]
-        |x, y| x.compose(y).params(),
+        |x, y| el::<G>(x).compose(&el::<G>(y)).params(),
+        None::<Never<G::Params, G::Scalar>>,
+        // element-wise pairs: the vectorized `compose_many` (the same bits)
+        Some(G::compose_many),
     )
     .map(freeze)
 }

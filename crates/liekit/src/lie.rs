@@ -142,6 +142,13 @@ pub trait LieGroup: Copy + Sized {
     }
     /// Group product `self ∘ other`.
     fn compose(&self, other: &Self) -> Self;
+    /// [`compose`](LieGroup::compose) of element-wise pairs (parameters one
+    /// after the other, `a.len() = b.len() = out.len() = PARAMS · n`), with
+    /// the bits of `compose`. SO(3) runs a vectorized kernel
+    /// ([`crate::simd::so3::compose_many`]); the default is the loop.
+    fn compose_many(a: &[Self::Scalar], b: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        compose_many_each::<Self>(a, b, out)
+    }
     /// Group inverse.
     fn inverse(&self) -> Self;
     /// Group action on a point.
@@ -580,6 +587,20 @@ pub fn act_many_each<G: LieGroup>(x: &[G::Scalar], p: &[G::Scalar], out: &mut [G
     {
         let g = G::from_params_unchecked(G::Params::from_slice(e));
         o.copy_from_slice(g.act(G::Point::from_slice(v)).as_ref());
+    }
+}
+
+/// The loop of [`LieGroup::compose_many`]: [`LieGroup::compose`] of each pair.
+pub fn compose_many_each<G: LieGroup>(a: &[G::Scalar], b: &[G::Scalar], out: &mut [G::Scalar]) {
+    let k = G::PARAMS;
+    for ((x, y), o) in a
+        .chunks_exact(k)
+        .zip(b.chunks_exact(k))
+        .zip(out.chunks_exact_mut(k))
+    {
+        let x = G::from_params_unchecked(G::Params::from_slice(x));
+        let y = G::from_params_unchecked(G::Params::from_slice(y));
+        o.copy_from_slice(x.compose(&y).params().as_ref());
     }
 }
 

@@ -403,6 +403,9 @@ impl<T: Real> LieGroup for So3<T> {
     fn act_many(x: &[T], p: &[T], out: &mut [T]) {
         crate::simd::so3::act_many(x, p, out)
     }
+    fn compose_many(a: &[T], b: &[T], out: &mut [T]) {
+        crate::simd::so3::compose_many(a, b, out)
+    }
     fn exp_many(tau: &[T], out: &mut [T]) -> bool {
         crate::simd::so3::exp_many(tau, out)
     }

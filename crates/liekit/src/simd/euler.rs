@@ -65,7 +65,7 @@ unsafe fn to_quat_avx2<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> 
         super::blocks(4, a, 3, q, 4, 0.0, |p, o| {
             let v = super::lanes::load3_ps(p);
             let wide = |x: __m128| F64x4(_mm256_cvtps_pd(x));
-            let (r, ok) = quats(seq, [wide(v[0]), wide(v[1]), wide(v[2])]);
+            let (r, ok) = quats_plain(seq, [wide(v[0]), wide(v[1]), wide(v[2])]);
             let narrow = |x: F64x4| _mm256_cvtpd_ps(x.0);
             let r = [narrow(r[0]), narrow(r[1]), narrow(r[2]), narrow(r[3])];
             let r = super::lanes::transpose4_ps(r);
@@ -103,24 +103,32 @@ unsafe fn triple(part: &[[F64x4; 2]; 3], choice: u8, negative: bool) -> (F64x4, 
     }
 }
 
+/// `([cos, sin]` of each factor's half angle in product order, the lanes in
+/// range`) by `$sc` (a macro, not a function: a closure would be compiled
+/// without AVX2 and its intrinsics not inlined, as with `array::map`).
+#[cfg(target_arch = "x86_64")]
+macro_rules! half_angle_parts {
+    ($seq:expr, $a:expr, $sc:path) => {{
+        let order = if $seq.extrinsic { [2, 1, 0] } else { [0, 1, 2] };
+        let half = F64x4::splat(0.5);
+        let mut ok = F64x4::splat(f64::from_bits(u64::MAX));
+        let mut factor = |k: usize| {
+            let (s, c, good) = $sc($a[k].mul(half));
+            ok = ok.and(good);
+            [c, s]
+        };
+        let part = [factor(order[0]), factor(order[1]), factor(order[2])];
+        (part, ok)
+    }};
+}
+
 /// Four elements' quaternions (`x, y, z, w` lanes) from their angles, and
 /// which lanes are exact (`sincos` in range).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 unsafe fn quats(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
-    let order = if seq.extrinsic { [2, 1, 0] } else { [0, 1, 2] };
-    let half = F64x4::splat(0.5);
-    let mut ok = F64x4::splat(f64::from_bits(u64::MAX));
-    // [cos, sin] of each factor's half angle, in product order (no
-    // `array::map` here or below: its closures would be compiled without
-    // AVX2, and the intrinsics in them not inlined)
-    let mut factor = |k: usize| {
-        let (s, c, good) = super::math::sincos(a[k].mul(half));
-        ok = ok.and(good);
-        [c, s]
-    };
-    let part = [factor(order[0]), factor(order[1]), factor(order[2])];
+    let (part, ok) = half_angle_parts!(seq, a, super::math::sincos);
     let component = |k: usize| {
         let [(c1, n1), (c2, n2)] = seq.terms[k];
         let (x, lx) = triple(&part, c1, n1);
@@ -130,6 +138,39 @@ unsafe fn quats(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
         let bb = s.sub(x);
         let e = x.sub(s.sub(bb)).add(y.sub(bb));
         s.add(e.add(lx.add(ly)))
+    };
+    let q = [component(0), component(1), component(2), component(3)];
+    (q, ok)
+}
+
+/// [`quats`] for float32 output, in float64 lanes: the half-angle sines and
+/// cosines to float32 grade ([`super::math::sincos_coarse`], absolute error
+/// < 3e-14), and plain float64 triple products and sums instead of
+/// double-word ones (whose job is the products' rounding, ~2 float64 ulp,
+/// which float32 output cannot see). Each component's error before the one
+/// rounding to float32 stays below ~1e-13 (in units of the quaternion's
+/// norm; a float32 ulp of 1 is 1.2e-7), so the rounded result differs from
+/// `to_quat`'s only where the exact value is that close to a float32
+/// rounding boundary (both are tested against mpmath).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn quats_plain(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
+    let (part, ok) = half_angle_parts!(seq, a, super::math::sincos_coarse);
+    let triple = |choice: u8, negative: bool| {
+        let x = part[0][(choice & 1) as usize];
+        let y = part[1][((choice >> 1) & 1) as usize];
+        let z = part[2][((choice >> 2) & 1) as usize];
+        let p = x.mul(y).mul(z);
+        if negative {
+            p.xor(F64x4::splat(-0.0))
+        } else {
+            p
+        }
+    };
+    let component = |k: usize| {
+        let [(c1, n1), (c2, n2)] = seq.terms[k];
+        triple(c1, n1).add(triple(c2, n2))
     };
     let q = [component(0), component(1), component(2), component(3)];
     (q, ok)
@@ -272,7 +313,11 @@ unsafe fn from_quat_avx2<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked
             let w = |x: __m128| F64x4(_mm256_cvtps_pd(x));
             [w(r[0]), w(r[1]), w(r[2]), w(r[3])]
         };
-        let (ang, lk, ok) = angles4(seq, v, tol);
+        let (ang, lk, ok) = if super::same_type::<T, f64>(&[], &mut []).is_some() {
+            angles4(seq, v, tol)
+        } else {
+            angles4_plain(seq, v, tol)
+        };
         if super::same_type::<T, f64>(&[], &mut []).is_some() {
             F64x4::store3(ang, o as *mut f64);
         } else {
@@ -359,6 +404,85 @@ unsafe fn angles4(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3], F64x4
         [third, mid, first]
     };
     (ang, locked, ok)
+}
+
+/// [`angles4`] for float32 quaternions, in plain float64 lanes: the
+/// classic closed forms, whose arguments are exact for float32 input up to
+/// one float64 rounding each — a product of two float32 values is exact in
+/// float64, so `fma(w, qi, s qj qk)` rounds once however much it cancels:
+///
+/// - Tait–Bryan (`s` the permutation's sign): middle `atan2(2(w qj −
+///   s qi qk), hab hcd)`, first `atan2(2(w qi + s qj qk), w² − qi² − qj² +
+///   qk²)`, third `s atan2(2(qi qj + s w qk), w² + qi² − qj² − qk²)`, with
+///   `hab`, `hcd` as in `from_quat` (`hcd² − hab² = 4(w qj − s qi qk)`,
+///   `hab² + hcd² = 2‖q‖²`);
+/// - proper: middle `2 atan2(hcd, hab)`, first `atan2(qi qj − s w qk, w qj +
+///   s qi qk)`, third `atan2(qi qj + s w qk, w qj − s qi qk)`.
+///
+/// Only lanes more than twice the lock tolerance from a lock take this path
+/// (the rest, and non-finite input, are `from_quat`'s): there the outer
+/// arguments are at least ~1e-3 ‖q‖², so the sums of squares' rounding
+/// (≤ 3 float64 ulp of ‖q‖²) moves an angle by < 1e-12 of itself, and the
+/// angles round to float32 as the double-word path's do, but where the exact
+/// angle is within ~1e-12 relative of a float32 rounding boundary. The three
+/// `atan2` are float32 grade ([`super::math::atan2_coarse`], relative error
+/// < 3e-13). Returned
+/// lock flags are all false (locked lanes are not on this path).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn angles4_plain(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3], F64x4, F64x4) {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let c = F64x4::splat;
+    let (i, j, k, proper, sign) = crate::euler::outer_axes(seq);
+    let s = c(sign);
+    let [qi, qj, w] = [q[i], q[j], q[3]];
+    let qk = q[k].mul(s);
+    let hyp = |x: F64x4, y: F64x4| x.mul(x).add(y.mul(y)).sqrt();
+    let all = c(f64::from_bits(u64::MAX));
+    let (mid, first, third, nonzero) = if proper {
+        let (hab, hcd) = (hyp(w, qi), hyp(qj, qk));
+        let mid = c(2.0).mul(super::math::atan2_coarse(hcd, hab));
+        let (qiqj, qiqk) = (qi.mul(qj), qi.mul(qk));
+        let first = super::math::atan2_coarse(w.fma(qk.xor(c(-0.0)), qiqj), w.fma(qj, qiqk));
+        let third = super::math::atan2_coarse(w.fma(qk, qiqj), w.fma(qj, qiqk.xor(c(-0.0))));
+        // a zero quaternion has a zero middle angle (a lock): left below
+        (mid, first, third, all)
+    } else {
+        let (a, b) = (w.sub(qj), qi.add(qk));
+        let (cc, d) = (qj.add(w), qk.sub(qi));
+        let (hab, hcd) = (hyp(a, b), hyp(cc, d));
+        let two = c(2.0);
+        let mid_y = two.mul(w.fma(qj, qi.mul(qk).xor(c(-0.0))));
+        let mid = super::math::atan2_coarse(mid_y, hab.mul(hcd));
+        let (ww, ii, jj, kk) = (w.mul(w), qi.mul(qi), qj.mul(qj), qk.mul(qk));
+        let first =
+            super::math::atan2_coarse(two.mul(w.fma(qi, qj.mul(qk))), ww.sub(ii).add(kk.sub(jj)));
+        let third =
+            super::math::atan2_coarse(two.mul(w.fma(qk, qi.mul(qj))), ww.add(ii).sub(jj.add(kk)));
+        // a zero quaternion (middle angle atan2(0, 0) = 0) is left to `from_quat`
+        (mid, first, third.mul(s), c(0.0).lt(hab.mul(hcd)))
+    };
+    let clamp = |x: F64x4, lo: f64, hi: f64| c(lo).max(c(hi).min(x));
+    let (first, third) = (clamp(first, -PI, PI), clamp(third, -PI, PI));
+    // the lanes near a lock (and non-finite ones, whose comparisons fail)
+    // are left to `from_quat`
+    let far = c(2.0 * tol);
+    let (mid, ok) = if proper {
+        let m = clamp(mid, 0.0, PI);
+        (m, far.lt(m).and(far.lt(c(PI).sub(m))))
+    } else {
+        let m = clamp(mid, -FRAC_PI_2, FRAC_PI_2);
+        (m, far.lt(c(FRAC_PI_2).sub(m.abs())))
+    };
+    let finite = |v: F64x4| v.sub(v).eq(c(0.0));
+    let ok = ok.and(nonzero).and(finite(first)).and(finite(third));
+    let ang = if seq.extrinsic {
+        [first, mid, third]
+    } else {
+        [third, mid, first]
+    };
+    (ang, c(0.0), ok)
 }
 
 #[cfg(test)]

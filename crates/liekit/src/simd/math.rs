@@ -151,6 +151,127 @@ pub(crate) fn sincos<V: super::lanes::Lanes>(x: V) -> (V, V, V) {
     (sn, cs, ok)
 }
 
+/// `atan2(y, x)` of four float64 lanes to float32 grade: relative error
+/// below 3e-13 (about 2.5e-6 of a float32 ulp), for kernels whose results are
+/// rounded to float32 (float32 `as_euler`); finite or zero arguments, the
+/// signed zeros as IEEE / C99 `atan2`, NaN in, NaN out.
+///
+/// Method: [`atan2`]'s reduction without its residuals — `t = min/max(|x|,
+/// |y|)`, for `t > tan(π/8)` `u = (t − 1)/(t + 1)` and an offset π/4,
+/// `atan u = u + u s P(s)` (`s = u²`, `P` a degree-7 Chebyshev fit of
+/// `(atan u/u − 1)/u²` on `s ∈ [0, tan²(π/8)]`, mpmath 50 digits: 6.7e-13,
+/// i.e. 1.2e-13 of `atan u`), the octant's offset (0, π/4, π/2, 3π/4, π)
+/// as one float64 each and the signs by blends. The results with offset 0
+/// keep a relative error (the small angles); the others are at least
+/// ~0.39 in magnitude, where the offsets' rounding (≤ 1.2e-16) is relative
+/// too. Measured against mpmath in `tests/test_simd_atan2.py` (through
+/// `_core.simd_atan2(y, x, coarse=True)`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn atan2_coarse(y: super::lanes::F64x4, x: super::lanes::F64x4) -> super::lanes::F64x4 {
+    use super::lanes::{F64x4, Lanes};
+    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const P: [f64; 8] = [
+        -0.33333333333266196,
+        0.19999999949854794,
+        -0.142857081103604,
+        0.11110819716745676,
+        -0.09084101895346429,
+        0.07604800046078292,
+        -0.06027307460946675,
+        0.03295679541870136,
+    ];
+    let c = F64x4::splat;
+    let (one, sign) = (c(1.0), c(-0.0));
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ax.lt(ay);
+    let (hi, lo) = (ax.max(ay), ax.min(ay));
+    let hi1 = hi.blend(one, hi.eq(c(0.0)));
+    let t = lo.div(hi1);
+    let red = c(F64x4::TAN_PI_8).lt(t);
+    let u = t.blend(t.sub(one).div(t.add(one)), red);
+    let s = u.mul(u);
+    let mut p = c(P[7]);
+    for &a in P[..7].iter().rev() {
+        p = p.fma(s, c(a));
+    }
+    let at = u.mul(s).fma(p, u);
+    let pos = c(0.0)
+        .blend(c(FRAC_PI_4), red)
+        .blend(c(FRAC_PI_2).blend(c(FRAC_PI_4), red), swap);
+    let neg = c(PI)
+        .blend(c(3.0 * FRAC_PI_4), red)
+        .blend(c(FRAC_PI_2).blend(c(3.0 * FRAC_PI_4), red), swap);
+    let off = pos.blend(neg, x);
+    let sg = swap.xor(x).and(sign);
+    let r = off.add(at.xor(sg)).or(y.and(sign));
+    r.blend(x.add(y), x.unord(y))
+}
+
+/// `(sin x, cos x, ok)` of four float64 lanes to float32 grade: absolute
+/// error below 3e-14 (about 2.5e-7 of a float32 ulp of 1), for kernels whose
+/// results are rounded to float32 (float32 `from_euler`). `ok` is false
+/// where `|x| > 4095.5·π/2` (about 6.4e3, the float32 [`sincos`]'s range) or
+/// `x` is not finite; those lanes' values are to be ignored.
+///
+/// Method: `k = round(x · 2/π)`, `r = x − k·C1 − k·C2` by two fused
+/// multiply-adds (`C1 + C2` = π/2 to 1e-33; the reduction's error is below
+/// `|k|`·1e-33 plus one rounding of `r`); on `|r| ≤ π/4`, `sin r = r + r s
+/// P(s)`, `cos r = (1 − s/2) + s² Q(s)` (`s = r²`), with `P`, `Q` degree-3
+/// Chebyshev fits of `(sin r − r)/r³` and `(cos r − 1 + r²/2)/r⁴` on
+/// `s ∈ [0, (π/4)²]` (mpmath, 50 digits: fit errors 2.8e-11 and 2.3e-12,
+/// i.e. < 2e-11 of `sin r` and < 1e-12 of `cos r`); the quadrant's swap and
+/// signs by blends, as [`sincos`]. Measured against mpmath in
+/// `tests/test_simd_math.py` (through `_core.simd_sincos(x, coarse=True)`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn sincos_coarse(
+    x: super::lanes::F64x4,
+) -> (
+    super::lanes::F64x4,
+    super::lanes::F64x4,
+    super::lanes::F64x4,
+) {
+    use super::lanes::{F64x4, Lanes};
+    const P: [f64; 5] = [
+        -0.16666666666663885,
+        0.008333333331079223,
+        -0.00019841266916985966,
+        2.755599092956532e-06,
+        -2.4805636241834762e-08,
+    ];
+    const Q: [f64; 5] = [
+        0.04166666666666468,
+        -0.0013888888887277342,
+        2.4801585210990515e-05,
+        -2.7556369695573007e-07,
+        2.0700600483433117e-09,
+    ];
+    let c = F64x4::splat;
+    let k = x.mul(c(core::f64::consts::FRAC_2_PI)).round();
+    let ok = k.abs().le(c(4095.0));
+    let r = k.fnma(c(core::f64::consts::FRAC_PI_2), x);
+    let r = k.fnma(c(6.123233995736766e-17), r);
+    let s = r.mul(r);
+    let p = c(P[4])
+        .fma(s, c(P[3]))
+        .fma(s, c(P[2]))
+        .fma(s, c(P[1]))
+        .fma(s, c(P[0]));
+    let q = c(Q[4])
+        .fma(s, c(Q[3]))
+        .fma(s, c(Q[2]))
+        .fma(s, c(Q[1]))
+        .fma(s, c(Q[0]));
+    let sin_r = r.mul(s).fma(p, r);
+    let cos_r = s.mul(s).fma(q, s.fnma(c(0.5), c(1.0)));
+    let (b0, b1, b1k) = k.quadrant_signs();
+    let sn = sin_r.blend(cos_r, b0).xor(b1);
+    let sn = sn.blend(x, x.eq(c(0.0)));
+    let cs = cos_r.blend(sin_r, b0).xor(b1k);
+    (sn, cs, ok)
+}
+
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::super::lanes::{F64x4, Lanes};
@@ -220,21 +341,22 @@ mod tests {
     }
 }
 
-/// [`sincos`] on every entry of `x` (padded to whole blocks), as
-/// `(sin, cos, in_range)`; `None` without AVX2 and FMA. A test hook: the
-/// kernels call `sincos` on registers.
-pub fn sincos_each<T: crate::real::Real>(x: &[T]) -> Option<Vec<(T, T, bool)>> {
+/// [`sincos`] (with `coarse`, [`sincos_coarse`]: float64 only) on every
+/// entry of `x` (padded to whole blocks), as `(sin, cos, in_range)`; `None`
+/// without AVX2 and FMA, or for float32 `coarse`. A test hook: the kernels
+/// call `sincos` on registers.
+pub fn sincos_each<T: crate::real::Real>(x: &[T], coarse: bool) -> Option<Vec<(T, T, bool)>> {
     #[cfg(target_arch = "x86_64")]
     {
         use super::lanes::{F32x8, F64x4, Lanes};
         use crate::real::Real;
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn run<V: Lanes>(x: &[V::S]) -> Vec<(V::S, V::S, bool)> {
+        unsafe fn run<V: Lanes>(x: &[V::S], f: impl Fn(V) -> (V, V, V)) -> Vec<(V::S, V::S, bool)> {
             let mut r = Vec::with_capacity(x.len());
             for ch in x.chunks(V::N) {
                 let mut buf = [V::S::ZERO; 8];
                 buf[..ch.len()].copy_from_slice(ch);
-                let (s, c, ok) = sincos(V::load(buf.as_ptr()));
+                let (s, c, ok) = f(V::load(buf.as_ptr()));
                 let (mut so, mut co) = ([V::S::ZERO; 8], [V::S::ZERO; 8]);
                 s.store(so.as_mut_ptr());
                 c.store(co.as_mut_ptr());
@@ -250,34 +372,41 @@ pub fn sincos_each<T: crate::real::Real>(x: &[T]) -> Option<Vec<(T, T, bool)>> {
         if super::has_avx2_fma() {
             if let Some((xf, _)) = super::same_type::<T, f64>(x, &mut []) {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return Some(back(unsafe { run::<F64x4>(xf) }));
+                return Some(back(unsafe {
+                    if coarse {
+                        run::<F64x4>(xf, sincos_coarse)
+                    } else {
+                        run::<F64x4>(xf, sincos)
+                    }
+                }));
             }
             if let Some((xf, _)) = super::same_type::<T, f32>(x, &mut []) {
                 // SAFETY: likewise.
-                return Some(back(unsafe { run::<F32x8>(xf) }));
+                return (!coarse).then(|| back(unsafe { run::<F32x8>(xf, sincos) }));
             }
         }
     }
-    let _ = x;
+    let _ = (x, coarse);
     None
 }
 
-/// [`atan2`] of every pair `(y[i], x[i])` (padded to whole blocks); `None`
-/// without AVX2 and FMA. A test hook, like [`sincos_each`].
-pub fn atan2_each<T: crate::real::Real>(y: &[T], x: &[T]) -> Option<Vec<T>> {
+/// [`atan2`] (with `coarse`, [`atan2_coarse`]: float64 only) of every pair
+/// `(y[i], x[i])` (padded to whole blocks); `None` without AVX2 and FMA, or
+/// for float32 `coarse`. A test hook, like [`sincos_each`].
+pub fn atan2_each<T: crate::real::Real>(y: &[T], x: &[T], coarse: bool) -> Option<Vec<T>> {
     assert_eq!(y.len(), x.len());
     #[cfg(target_arch = "x86_64")]
     {
         use super::lanes::{F32x8, F64x4, Lanes};
         use crate::real::Real;
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn run<V: Lanes>(y: &[V::S], x: &[V::S]) -> Vec<V::S> {
+        unsafe fn run<V: Lanes>(y: &[V::S], x: &[V::S], f: impl Fn(V, V) -> V) -> Vec<V::S> {
             let mut r = Vec::with_capacity(x.len());
             for (yc, xc) in y.chunks(V::N).zip(x.chunks(V::N)) {
                 let (mut yb, mut xb, mut o) = ([V::S::ONE; 8], [V::S::ONE; 8], [V::S::ZERO; 8]);
                 yb[..yc.len()].copy_from_slice(yc);
                 xb[..xc.len()].copy_from_slice(xc);
-                atan2(V::load(yb.as_ptr()), V::load(xb.as_ptr())).store(o.as_mut_ptr());
+                f(V::load(yb.as_ptr()), V::load(xb.as_ptr())).store(o.as_mut_ptr());
                 r.extend_from_slice(&o[..yc.len()]);
             }
             r
@@ -289,18 +418,27 @@ pub fn atan2_each<T: crate::real::Real>(y: &[T], x: &[T]) -> Option<Vec<T>> {
                 super::same_type::<T, f64>(x, &mut []),
             ) {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return Some(back(unsafe { run::<F64x4>(yf, xf) }));
+                return Some(back(unsafe {
+                    if coarse {
+                        run::<F64x4>(yf, xf, atan2_coarse)
+                    } else {
+                        run::<F64x4>(yf, xf, atan2)
+                    }
+                }));
             }
             if let (Some((yf, _)), Some((xf, _))) = (
                 super::same_type::<T, f32>(y, &mut []),
                 super::same_type::<T, f32>(x, &mut []),
             ) {
+                if coarse {
+                    return None;
+                }
                 // SAFETY: likewise.
-                let r = unsafe { run::<F32x8>(yf, xf) };
+                let r = unsafe { run::<F32x8>(yf, xf, atan2) };
                 return Some(back(r.into_iter().map(f64::from).collect()));
             }
         }
     }
-    let _ = (y, x);
+    let _ = (y, x, coarse);
     None
 }

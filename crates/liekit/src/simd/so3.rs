@@ -403,6 +403,49 @@ unsafe fn act_avx2<V: Lanes>(q: &[V::S], p: &[V::S], out: &mut [V::S]) {
     act_pairs::<V, 4>(q, p, out, act_each);
 }
 
+/// [`crate::quat::compose`] of `n` pairs of quaternions (`4n` values each)
+/// into `out` (`4n`), with its bits: the Hamilton product and the Newton
+/// step towards unit norm, the same operations in the same order (no fused
+/// multiply-add), lane by lane. No input is special: a non-finite one gives
+/// the element-wise function's non-finite result.
+pub fn compose_many<T: Real>(a: &[T], b: &[T], out: &mut [T]) {
+    assert_eq!(a.len(), b.len());
+    assert_eq!(a.len(), out.len());
+    super::on_lanes!(T, compose_avx2(a, b; out));
+    compose_each(a, b, out);
+}
+
+/// The element-wise loop (`quat::compose` of each pair, through `So3::compose`).
+fn compose_each<T: Real>(a: &[T], b: &[T], out: &mut [T]) {
+    crate::lie::compose_many_each::<crate::so3::So3<T>>(a, b, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn compose_avx2<V: Lanes>(a: &[V::S], b: &[V::S], out: &mut [V::S]) {
+    let n = V::N;
+    let full = a.len() / 4 / n;
+    let (three, half) = (V::splat(3.0), V::splat(0.5));
+    for k in 0..full {
+        let [ax, ay, az, aw] = V::load4(a.as_ptr().add(4 * n * k));
+        let [bx, by, bz, bw] = V::load4(b.as_ptr().add(4 * n * k));
+        // `quat::mul`
+        let x = aw.mul(bx).add(ax.mul(bw)).add(ay.mul(bz)).sub(az.mul(by));
+        let y = aw.mul(by).sub(ax.mul(bz)).add(ay.mul(bw)).add(az.mul(bx));
+        let z = aw.mul(bz).add(ax.mul(by)).sub(ay.mul(bx)).add(az.mul(bw));
+        let w = aw.mul(bw).sub(ax.mul(bx)).sub(ay.mul(by)).sub(az.mul(bz));
+        // `quat::renormalize_near_unit`
+        let n2 = x.mul(x).add(y.mul(y)).add(z.mul(z)).add(w.mul(w));
+        let f = three.sub(n2).mul(half);
+        V::store4(
+            [x.mul(f), y.mul(f), z.mul(f), w.mul(f)],
+            out.as_mut_ptr().add(4 * n * k),
+        );
+    }
+    let d = 4 * n * full;
+    compose_each(&a[d..], &b[d..], &mut out[d..]);
+}
+
 /// [`crate::so3::right_jacobian`] of `n` rotation vectors (`3n` values)
 /// into `n` row-major 3×3 matrices (`9n`): `I − B [ω]× + C [ω]×²` with the
 /// element-wise operations in their order (`hat`, `mul3`, `lincomb3`), the
@@ -552,6 +595,34 @@ mod tests {
             check(&q, &x, &p, n);
             let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
             check(&f32s(&q), &f32s(&x), &f32s(&p), n);
+        }
+    }
+
+    /// The vectorized compose gives `quat::compose`'s bits for every
+    /// remainder, with non-unit, huge and non-finite quaternions.
+    #[test]
+    fn compose_many_matches_elementwise_bits() {
+        fn check<T: Real>(a: &[T], b: &[T]) {
+            let (mut x, mut y) = (vec![T::ZERO; a.len()], vec![T::ZERO; a.len()]);
+            compose_many(a, b, &mut x);
+            compose_each(a, b, &mut y);
+            for (u, v) in x.iter().zip(&y) {
+                let same = u.to_f64().to_bits() == v.to_f64().to_bits();
+                assert!(same || (u.is_nan() && v.is_nan()), "{u:?} {v:?}");
+            }
+        }
+        let mut s = 23u64;
+        for n in [0usize, 1, 3, 4, 5, 7, 8, 9, 17, 203] {
+            let mut a: Vec<f64> = (0..4 * n).map(|_| lcg(&mut s)).collect();
+            let b: Vec<f64> = (0..4 * n).map(|_| lcg(&mut s)).collect();
+            if n > 9 {
+                a[0] = 1e200;
+                a[5] = f64::INFINITY;
+                a[10] = f64::NAN;
+            }
+            check(&a, &b);
+            let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+            check(&f32s(&a), &f32s(&b));
         }
     }
 
