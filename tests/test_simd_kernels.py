@@ -6,6 +6,8 @@ against the float64 result."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -42,3 +44,65 @@ def test_float32_right_jacobian_every_remainder(n):
     np.testing.assert_allclose(j32, j64, rtol=0, atol=8 * np.finfo(np.float32).eps)
     one = SO3.right_jacobian(v[0].astype(np.float32))
     np.testing.assert_array_equal(one, j32[0])
+
+
+def _mp_angle_error_eps(seq, q, angles, dtype):
+    """Angle of the rotation between each input quaternion (its float values,
+    exactly) and the exact rotation of its returned angles, in eps of
+    ``dtype`` (mpmath, 30 digits)."""
+    mp = pytest.importorskip("mpmath")
+    mp.mp.dps = 30
+    axis = ["xyz".index(ch) for ch in seq.lower()]
+
+    def qmul(a, b):
+        ax, ay, az, aw = a
+        bx, by, bz, bw = b
+        return [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ]
+
+    out = []
+    for qi, ai in zip(q.tolist(), angles.tolist(), strict=True):
+        fac = []
+        for k, t in zip(axis, ai, strict=True):
+            e = [mp.mpf(0)] * 4
+            e[k], e[3] = mp.sin(mp.mpf(t) / 2), mp.cos(mp.mpf(t) / 2)
+            fac.append(e)
+        p = fac[0]
+        for e in fac[1:]:
+            p = qmul(e, p) if seq.islower() else qmul(p, e)
+        x = [mp.mpf(v) for v in qi]
+        nx = mp.sqrt(sum(v * v for v in x))
+        d = qmul([-x[0] / nx, -x[1] / nx, -x[2] / nx, x[3] / nx], p)
+        out.append(float(2 * mp.asin(min(mp.mpf(1), mp.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)))))
+    return np.array(out) / float(np.finfo(dtype).eps)
+
+
+@pytest.mark.parametrize("seq", ["xyz", "ZYX", "zxz", "YXY"])
+def test_float32_as_euler_around_the_kernels_lock_cut(seq):
+    """float32 ``as_euler``'s vectorized path (the closed forms in float64
+    lanes) takes the elements farther than twice the lock tolerance from a
+    lock, ``from_quat`` the rest: on both sides of that cut, and far from it,
+    the angles rebuild the input rotation to within 3.5 float32 eps (exact
+    reference), and a batch agrees with each element alone to 1 ulp."""
+    rng = np.random.default_rng([ord(ch) for ch in seq])
+    tol = 4 * np.sqrt(np.finfo(np.float32).eps)
+    d = np.concatenate([np.geomspace(0.5 * tol, 8 * tol, 300), rng.uniform(0.01, 1.5, 100)])
+    proper = seq[0].lower() == seq[2].lower()
+    lock = np.where(rng.random(len(d)) < 0.5, 0.0, np.pi) if proper else np.pi / 2
+    mid = lock + np.where(lock > 0, -d, d) if proper else rng.choice([-1, 1], len(d)) * (lock - d)
+    ang = np.stack([rng.uniform(-3, 3, len(d)), mid, rng.uniform(-3, 3, len(d))], axis=1)
+    r = SO3.from_euler(seq, ang.astype(np.float32))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the gimbal-lock warning of the near ones
+        got = r.as_euler(seq)
+        one = np.stack([r[i].as_euler(seq) for i in range(len(r))])
+    q = np.asarray(r.params)
+    err = _mp_angle_error_eps(seq, q, got, np.float32)
+    print(f"{seq}: max {err.max():.2f} eps, mean {err.mean():.2f}")
+    assert err.max() <= 3.5, (err.max(), d[np.argmax(err)])
+    ulps = np.abs(one - got) / np.spacing(np.abs(one).astype(np.float32))
+    assert ulps.max() <= 1, ulps.max()
