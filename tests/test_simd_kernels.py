@@ -106,3 +106,37 @@ def test_float32_as_euler_around_the_kernels_lock_cut(seq):
     assert err.max() <= 3.5, (err.max(), d[np.argmax(err)])
     ulps = np.abs(one - got) / np.spacing(np.abs(one).astype(np.float32))
     assert ulps.max() <= 1, ulps.max()
+
+
+@pytest.mark.parametrize("seq", ["xyz", "zyx", "XYZ", "zxz", "YXY"])
+def test_float32_euler_kernels_keep_signed_zeros_and_pi(seq):
+    """The float32 Euler kernels (closed forms in float64 lanes) give the
+    float64 path's zeros with their signs and its ±π on exact 180° turns,
+    the negated identity and signed-zero entries, in a batch of 9 (two
+    blocks and a padded one): a −0 argument of ``atan2`` would turn +π into
+    −π."""
+    q = np.array(
+        [
+            [0.0, 0.0, -1.0, 0.0],
+            [0.0, 0.0, 0.0, -1.0],
+            [-0.0, 1.0, -0.0, 0.0],
+            [1.0, -0.0, 0.0, -0.0],
+            [-0.0, -0.0, 0.6, -0.8],
+            [0.6, 0.0, -0.0, 0.8],
+            [0.0, -1.0, 0.0, 0.0],
+            [-0.0, -0.0, -0.0, 1.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ]
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # several are at gimbal lock
+        want = SO3.from_quat(q).as_euler(seq).astype(np.float32)
+        got = SO3.from_quat(q.astype(np.float32)).as_euler(seq)
+    assert got.dtype == np.float32
+    np.testing.assert_array_equal(got, want)
+    assert (np.signbit(got) == np.signbit(want)).all(), (got, want)
+    ang = np.array([[-0.0, 0.0, -0.0], [0.0, -0.0, 0.0], [-0.0, -0.0, -0.0]] * 3)
+    want = SO3.from_euler(seq, ang).params.astype(np.float32)
+    got = SO3.from_euler(seq, ang.astype(np.float32)).params
+    np.testing.assert_array_equal(got, want)
+    assert (np.signbit(got) == np.signbit(want)).all(), (got, want)

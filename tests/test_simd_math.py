@@ -100,8 +100,8 @@ def test_coarse_float32_grade_everywhere():
     π/4 and their neighbours — signed zeros kept, lanes beyond the range
     flagged."""
     rng = np.random.default_rng(11)
-    x = _points(rng, np.float64, 1500)
-    x = x[np.abs(x) <= LIMIT[np.float32]]
+    # the float32 kernel's points (its range and its multiples of π/4), in float64
+    x = _points(rng, np.float32, 1500).astype(np.float64)
     r = SINCOS(np.ascontiguousarray(x), coarse=True)
     if r is None:
         pytest.skip("this CPU has no AVX2 + FMA")

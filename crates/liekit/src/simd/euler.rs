@@ -1,13 +1,21 @@
-//! Euler angles to quaternions over many elements, four float64 lanes at a
-//! time (AVX2 + FMA): [`crate::euler::to_quat`]'s double-word sums of two
-//! triple products per component, with this crate's `sin`/`cos`
-//! ([`super::math::sincos`], ≤ 0.73 ulp; libm's are nearly correctly
-//! rounded), so the bits can differ from `to_quat`'s in the last place
-//! (both are tested against mpmath). float32 angles are computed in float64
-//! lanes and rounded once, as `to_quat` does. Lanes are independent and the
-//! last block is padded, so every element gets the same bits wherever it
-//! sits in a batch; an element whose half angles are beyond the reduction's
-//! range (or not finite) is computed by `to_quat`.
+//! Euler angles over many elements, four float64 lanes at a time (AVX2 +
+//! FMA), both directions:
+//!
+//! - `from_euler` ([`to_quat_many`]): float64 by [`crate::euler::to_quat`]'s
+//!   double-word sums of two triple products per component, with this
+//!   crate's `sin`/`cos` ([`super::math::sincos`], ≤ 0.73 ulp; libm's are
+//!   nearly correctly rounded), so the bits can differ from `to_quat`'s in
+//!   the last place; float32 in float64 lanes at float32 grade
+//!   ([`super::math::sincos_coarse`], plain products) and rounded once.
+//! - `as_euler` ([`from_quat_many`]): float64 with `from_quat`'s bits (its
+//!   double-word algorithm on lanes); float32 by closed forms in float64
+//!   lanes ([`super::math::atan2_coarse`]), rounded once, elements near a
+//!   lock by `from_quat`.
+//!
+//! Both are tested against mpmath. Lanes are independent and the last block
+//! is padded, so every element gets the same bits wherever it sits in a
+//! batch; an element a lane cannot take (half angles beyond the reduction's
+//! range, non-finite input, …) is computed by the element-wise function.
 
 use crate::euler::EulerSeq;
 use crate::real::Real;
@@ -168,9 +176,10 @@ unsafe fn quats_plain(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
             p
         }
     };
+    // (+ 0: a zero component is +0, as `to_quat`'s double-word sum gives it)
     let component = |k: usize| {
         let [(c1, n1), (c2, n2)] = seq.terms[k];
-        triple(c1, n1).add(triple(c2, n2))
+        triple(c1, n1).add(triple(c2, n2)).add(F64x4::splat(0.0))
     };
     let q = [component(0), component(1), component(2), component(3)];
     (q, ok)
@@ -266,11 +275,15 @@ fn atan2_dd4(y: Dd4, x: Dd4) -> F64x4 {
 }
 
 /// [`crate::euler::from_quat`] of `n` quaternions (`4n` values) into their
-/// angles (`3n`) and lock flags (`n`), with its bits: four float64 lanes on
+/// angles (`3n`) and lock flags (`n`). float64 with its bits: four lanes on
 /// the common path (the same double-word operations in the same order, and
 /// the same vectorized `atan2` the element-wise function uses on this CPU),
 /// the rest (exact locks, magnitudes that need rescaling, non-finite
-/// entries) by `from_quat` itself. float32 through float64 lanes.
+/// entries) by `from_quat` itself. float32 by [`angles4_plain`] in float64
+/// lanes (the same angles but where one is within ~1e-12 of a float32
+/// rounding boundary), the elements near a lock by `from_quat`. The last
+/// block is padded (with identity quaternions), so an element's result does
+/// not depend on its position in the batch.
 pub fn from_quat_many<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut [bool]) {
     assert_eq!(q.len() / 4, out.len() / 3);
     assert_eq!(q.len() / 4, locked.len());
@@ -295,51 +308,84 @@ fn from_quat_each<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn from_quat_avx2<T: Real>(seq: &EulerSeq, q: &[T], out: &mut [T], locked: &mut [bool]) {
-    use core::arch::x86_64::*;
     let tol = crate::euler::lock_tolerance::<T>().to_f64();
     let full = q.len() / 16;
     for b in 0..full {
-        let p = q.as_ptr().add(16 * b);
-        let o = out.as_mut_ptr().add(12 * b);
-        let v = if let Some((qf, _)) = super::same_type::<T, f64>(q, &mut []) {
-            F64x4::load4(qf.as_ptr().add(16 * b))
-        } else {
-            let r = super::lanes::transpose4_ps([
-                _mm_loadu_ps(p as *const f32),
-                _mm_loadu_ps((p as *const f32).add(4)),
-                _mm_loadu_ps((p as *const f32).add(8)),
-                _mm_loadu_ps((p as *const f32).add(12)),
-            ]);
-            let w = |x: __m128| F64x4(_mm256_cvtps_pd(x));
-            [w(r[0]), w(r[1]), w(r[2]), w(r[3])]
-        };
-        let (ang, lk, ok) = if super::same_type::<T, f64>(&[], &mut []).is_some() {
-            angles4(seq, v, tol)
-        } else {
-            angles4_plain(seq, v, tol)
-        };
-        if super::same_type::<T, f64>(&[], &mut []).is_some() {
-            F64x4::store3(ang, o as *mut f64);
-        } else {
-            let n = |x: F64x4| _mm256_cvtpd_ps(x.0);
-            super::lanes::store3_ps([n(ang[0]), n(ang[1]), n(ang[2])], o as *mut f32);
+        from_quat_block(
+            seq,
+            &q[16 * b..16 * b + 16],
+            &mut out[12 * b..12 * b + 12],
+            &mut locked[4 * b..4 * b + 4],
+            tol,
+        );
+    }
+    // the rest through a block padded with identity quaternions
+    let d = 4 * full;
+    let rest = q.len() / 4 - d;
+    if rest > 0 {
+        let mut qb = [T::ZERO; 16];
+        for k in 0..4 {
+            qb[4 * k + 3] = T::ONE;
         }
-        let (lk, bad) = (lk.bits(), !ok.bits());
-        for l in 0..4 {
-            let e = 4 * b + l;
-            locked[e] = lk & (1 << l) != 0;
-            if bad & (1 << l) != 0 {
-                from_quat_each(
-                    seq,
-                    &q[4 * e..4 * e + 4],
-                    &mut out[3 * e..3 * e + 3],
-                    &mut locked[e..e + 1],
-                );
-            }
+        qb[..4 * rest].copy_from_slice(&q[4 * d..]);
+        let (mut ob, mut lb) = ([T::ZERO; 12], [false; 4]);
+        from_quat_block(seq, &qb, &mut ob, &mut lb, tol);
+        out[3 * d..].copy_from_slice(&ob[..3 * rest]);
+        locked[d..].copy_from_slice(&lb[..rest]);
+    }
+}
+
+/// Four elements (`q`: 16 values, `out`: 12, `locked`: 4) of
+/// [`from_quat_avx2`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn from_quat_block<T: Real>(
+    seq: &EulerSeq,
+    q: &[T],
+    out: &mut [T],
+    locked: &mut [bool],
+    tol: f64,
+) {
+    use core::arch::x86_64::*;
+    let p = q.as_ptr();
+    let o = out.as_mut_ptr();
+    let f64s = super::same_type::<T, f64>(&[], &mut []).is_some();
+    let v = if f64s {
+        F64x4::load4(p as *const f64)
+    } else {
+        let r = super::lanes::transpose4_ps([
+            _mm_loadu_ps(p as *const f32),
+            _mm_loadu_ps((p as *const f32).add(4)),
+            _mm_loadu_ps((p as *const f32).add(8)),
+            _mm_loadu_ps((p as *const f32).add(12)),
+        ]);
+        let w = |x: __m128| F64x4(_mm256_cvtps_pd(x));
+        [w(r[0]), w(r[1]), w(r[2]), w(r[3])]
+    };
+    let (ang, lk, ok) = if f64s {
+        angles4(seq, v, tol)
+    } else {
+        angles4_plain(seq, v, tol)
+    };
+    if f64s {
+        F64x4::store3(ang, o as *mut f64);
+    } else {
+        let n = |x: F64x4| _mm256_cvtpd_ps(x.0);
+        super::lanes::store3_ps([n(ang[0]), n(ang[1]), n(ang[2])], o as *mut f32);
+    }
+    let (lk, bad) = (lk.bits(), !ok.bits());
+    for l in 0..4 {
+        locked[l] = lk & (1 << l) != 0;
+        if bad & (1 << l) != 0 {
+            from_quat_each(
+                seq,
+                &q[4 * l..4 * l + 4],
+                &mut out[3 * l..3 * l + 3],
+                &mut locked[l..l + 1],
+            );
         }
     }
-    let d = 4 * full;
-    from_quat_each(seq, &q[4 * d..], &mut out[3 * d..], &mut locked[d..]);
 }
 
 /// The angles (sequence order), lock flags and which lanes took the common
@@ -439,13 +485,16 @@ unsafe fn angles4_plain(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3],
     let [qi, qj, w] = [q[i], q[j], q[3]];
     let qk = q[k].mul(s);
     let hyp = |x: F64x4, y: F64x4| x.mul(x).add(y.mul(y)).sqrt();
+    // `atan2` of arguments whose zeros are +0, as `from_quat`'s double-word
+    // sums give them (a −0 would turn a +π into −π, or +0 into −0)
+    let at = |y: F64x4, x: F64x4| super::math::atan2_coarse(y.add(c(0.0)), x.add(c(0.0)));
     let all = c(f64::from_bits(u64::MAX));
     let (mid, first, third, nonzero) = if proper {
         let (hab, hcd) = (hyp(w, qi), hyp(qj, qk));
-        let mid = c(2.0).mul(super::math::atan2_coarse(hcd, hab));
+        let mid = c(2.0).mul(at(hcd, hab));
         let (qiqj, qiqk) = (qi.mul(qj), qi.mul(qk));
-        let first = super::math::atan2_coarse(w.fma(qk.xor(c(-0.0)), qiqj), w.fma(qj, qiqk));
-        let third = super::math::atan2_coarse(w.fma(qk, qiqj), w.fma(qj, qiqk.xor(c(-0.0))));
+        let first = at(w.fma(qk.xor(c(-0.0)), qiqj), w.fma(qj, qiqk));
+        let third = at(w.fma(qk, qiqj), w.fma(qj, qiqk.xor(c(-0.0))));
         // a zero quaternion has a zero middle angle (a lock): left below
         (mid, first, third, all)
     } else {
@@ -454,12 +503,10 @@ unsafe fn angles4_plain(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3],
         let (hab, hcd) = (hyp(a, b), hyp(cc, d));
         let two = c(2.0);
         let mid_y = two.mul(w.fma(qj, qi.mul(qk).xor(c(-0.0))));
-        let mid = super::math::atan2_coarse(mid_y, hab.mul(hcd));
+        let mid = at(mid_y, hab.mul(hcd));
         let (ww, ii, jj, kk) = (w.mul(w), qi.mul(qi), qj.mul(qj), qk.mul(qk));
-        let first =
-            super::math::atan2_coarse(two.mul(w.fma(qi, qj.mul(qk))), ww.sub(ii).add(kk.sub(jj)));
-        let third =
-            super::math::atan2_coarse(two.mul(w.fma(qk, qi.mul(qj))), ww.add(ii).sub(jj.add(kk)));
+        let first = at(two.mul(w.fma(qi, qj.mul(qk))), ww.sub(ii).add(kk.sub(jj)));
+        let third = at(two.mul(w.fma(qk, qi.mul(qj))), ww.add(ii).sub(jj.add(kk)));
         // a zero quaternion (middle angle atan2(0, 0) = 0) is left to `from_quat`
         (mid, first, third.mul(s), c(0.0).lt(hab.mul(hcd)))
     };
@@ -528,16 +575,36 @@ mod tests {
                         "{name} {n} {k}: {x} {y}"
                     );
                 }
-                let q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
+                // float32: the closed forms in float64 lanes, within an ulp
+                // of `from_quat` (the same but near a rounding boundary),
+                // with its zeros' signs and its ±π; 180° turns, the negated
+                // identity and signed zeros where they are decided
+                let mut q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
+                if n > 9 {
+                    let special: [[f32; 4]; 6] = [
+                        [0.0, 0.0, -1.0, 0.0],
+                        [0.0, 0.0, 0.0, -1.0],
+                        [-0.0, 1.0, -0.0, 0.0],
+                        [1.0, -0.0, 0.0, -0.0],
+                        [-0.0, -0.0, 0.6, -0.8],
+                        [0.6, 0.0, -0.0, 0.8],
+                    ];
+                    for (k, e) in special.iter().enumerate() {
+                        q32[24 + 4 * k..28 + 4 * k].copy_from_slice(e);
+                    }
+                }
                 let (mut a, mut fa) = (vec![0.0f32; 3 * n], vec![false; n]);
                 let (mut b, mut fb) = (vec![0.0f32; 3 * n], vec![false; n]);
                 from_quat_many(&seq, &q32, &mut a, &mut fa);
                 from_quat_each(&seq, &q32, &mut b, &mut fb);
                 assert_eq!(fa, fb, "{name} {n} f32");
-                for (x, y) in a.iter().zip(&b) {
+                for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+                    let near = x.is_finite()
+                        && *x != 0.0
+                        && (x - y).abs() <= f32::EPSILON * y.abs().max(f32::MIN_POSITIVE);
                     assert!(
-                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
-                        "{name} {n} f32"
+                        x.to_bits() == y.to_bits() || near || (x.is_nan() && y.is_nan()),
+                        "{name} {n} f32 {k}: {x} {y}"
                     );
                 }
             }

@@ -215,12 +215,13 @@ pub(crate) fn atan2_coarse(y: super::lanes::F64x4, x: super::lanes::F64x4) -> su
 /// `x` is not finite; those lanes' values are to be ignored.
 ///
 /// Method: `k = round(x · 2/π)`, `r = x − k·C1 − k·C2` by two fused
-/// multiply-adds (`C1 + C2` = π/2 to 1e-33; the reduction's error is below
-/// `|k|`·1e-33 plus one rounding of `r`); on `|r| ≤ π/4`, `sin r = r + r s
-/// P(s)`, `cos r = (1 − s/2) + s² Q(s)` (`s = r²`), with `P`, `Q` degree-3
-/// Chebyshev fits of `(sin r − r)/r³` and `(cos r − 1 + r²/2)/r⁴` on
-/// `s ∈ [0, (π/4)²]` (mpmath, 50 digits: fit errors 2.8e-11 and 2.3e-12,
-/// i.e. < 2e-11 of `sin r` and < 1e-12 of `cos r`); the quadrant's swap and
+/// multiply-adds (`C1 + C2` = π/2 to 1.5e-33; the first is exact, and the
+/// reduction's error is below `|k|`·1.5e-33 plus one rounding of `r`); on
+/// `|r| ≤ π/4`, `sin r = r + r s P(s)`, `cos r = (1 − s/2) + s² Q(s)`
+/// (`s = r²`), with `P`, `Q` degree-4 Chebyshev fits of `(sin r − r)/r³` and
+/// `(cos r − 1 + r²/2)/r⁴` on `s ∈ [0, (π/4)²]` (mpmath, 50 digits: fit
+/// errors 2.8e-14 and 2.0e-15, at most 1.4e-14 and 8e-16 once multiplied by
+/// `r³` and `r⁴`; degree 3 would leave 1.4e-11); the quadrant's swap and
 /// signs by blends, as [`sincos`]. Measured against mpmath in
 /// `tests/test_simd_math.py` (through `_core.simd_sincos(x, coarse=True)`).
 #[cfg(target_arch = "x86_64")]
