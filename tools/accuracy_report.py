@@ -252,7 +252,10 @@ NOTES = """
   double-word arithmetic (nearly correctly rounded angles) and `from_euler`
   rounds each quaternion component once, so over 2·10⁷ float64 samples, at
   and near lock included, the worst round trip measured 3.5 eps
-  (`tests/test_euler.py`; float32: 2.7).
+  (`tests/test_euler.py`; float32: 2.7). float32 batches compute in float64
+  lanes at float32 grade — `atan2` arguments that are float32 products rounded
+  once, or the double-word path within twice the lock tolerance of a lock —
+  and round each result once.
 - The set is thinned for the tests (`--quick`); ranking 10⁵ random inputs of
   the SO3 conversions in a wider float type and confirming the worst against
   mpmath is `tests/test_accuracy.py`'s job.
