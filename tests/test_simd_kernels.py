@@ -49,36 +49,14 @@ def test_float32_right_jacobian_every_remainder(n):
 def _mp_angle_error_eps(seq, q, angles, dtype):
     """Angle of the rotation between each input quaternion (its float values,
     exactly) and the exact rotation of its returned angles, in eps of
-    ``dtype`` (mpmath, 30 digits)."""
-    mp = pytest.importorskip("mpmath")
-    mp.mp.dps = 30
-    axis = ["xyz".index(ch) for ch in seq.lower()]
+    ``dtype`` (``liekit_ref``'s mpmath reference)."""
+    pytest.importorskip("mpmath")
+    from liekit_ref import reference as ref
 
-    def qmul(a, b):
-        ax, ay, az, aw = a
-        bx, by, bz, bw = b
-        return [
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ]
-
-    out = []
-    for qi, ai in zip(q.tolist(), angles.tolist(), strict=True):
-        fac = []
-        for k, t in zip(axis, ai, strict=True):
-            e = [mp.mpf(0)] * 4
-            e[k], e[3] = mp.sin(mp.mpf(t) / 2), mp.cos(mp.mpf(t) / 2)
-            fac.append(e)
-        p = fac[0]
-        for e in fac[1:]:
-            p = qmul(e, p) if seq.islower() else qmul(p, e)
-        x = [mp.mpf(v) for v in qi]
-        nx = mp.sqrt(sum(v * v for v in x))
-        d = qmul([-x[0] / nx, -x[1] / nx, -x[2] / nx, x[3] / nx], p)
-        out.append(float(2 * mp.asin(min(mp.mpf(1), mp.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)))))
-    return np.array(out) / float(np.finfo(dtype).eps)
+    err = [
+        float(ref.rot_angle(qi, ref.euler_quat(seq, ai))) for qi, ai in zip(q, angles, strict=True)
+    ]
+    return np.array(err) / float(np.finfo(dtype).eps)
 
 
 @pytest.mark.parametrize("seq", ["xyz", "ZYX", "zxz", "YXY"])
