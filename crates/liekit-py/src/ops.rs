@@ -173,33 +173,13 @@ fn un_blocks<'py, T: Float, const W: bool>(
     Ok(out)
 }
 
-/// `f` over two broadcast batches (trailing shapes `ta`, `tb`).
-#[allow(clippy::too_many_arguments)]
-fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
-    py: Python<'py>,
-    xa: (&Bound<'py, PyAny>, &str, &[usize]),
-    yb: (&Bound<'py, PyAny>, &str, &[usize]),
-    out_tail: &[usize],
-    out: Option<&Bound<'py, PyAny>>,
-    finite_b: Option<&str>,
-    f: impl Fn(&A, &B) -> O + Send + Sync,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    type Never<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
-    type NoPairs<T> = fn(&[T], &[T], &mut [T]);
-    bin_prepared::<T, A, B, O, A, W>(
-        py,
-        xa,
-        yb,
-        out_tail,
-        out,
-        finite_b,
-        f,
-        None::<Never<A, T>>,
-        None::<NoPairs<T>>,
-    )
-}
+/// The type of [`bin`]'s absent `one` argument.
+type NoPrepared<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
+/// The type of [`bin`]'s absent `pairs` argument.
+type NoPairs<T> = fn(&[T], &[T], &mut [T]);
 
-/// [`bin`], with a second form of `f` for one `x` against many `y`:
+/// `f` over two broadcast batches (trailing shapes `ta`, `tb`), with two
+/// optional faster forms of it. For one `x` against many `y`,
 /// `one = (prepare, g)` computes `prepare(x)` once and then
 /// `g(&prepared, ys, outs)` over ranges of the `y`s, which must give the bits
 /// of `f(x, y)` for each (an element's rotation matrix once, then a
@@ -208,7 +188,7 @@ fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, const W: bool>(
 /// given, computes `f` of element-wise pairs over ranges (with `f`'s bits):
 /// used when the two batches have the same shape.
 #[allow(clippy::too_many_arguments)]
-fn bin_prepared<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
+fn bin<'py, T: Float, A: Array<T>, B: Array<T>, O: Array<T>, P: Sync, const W: bool>(
     py: Python<'py>,
     (x, xname, ta): (&Bound<'py, PyAny>, &str, &[usize]),
     (y, yname, tb): (&Bound<'py, PyAny>, &str, &[usize]),
@@ -818,7 +798,9 @@ where
     Ok(freeze(out))
 }
 
-/// Two batches of parameters to `O`s of trailing shape `out_tail`.
+/// Two batches of parameters to `O`s of trailing shape `out_tail`; `pairs`,
+/// when given, computes `f` of element-wise pairs over ranges with its bits
+/// (see [`bin`]).
 fn pair<'py, G: LieGroup, O: Array<G::Scalar>>(
     py: Python<'py>,
     gid: u8,
@@ -826,13 +808,14 @@ fn pair<'py, G: LieGroup, O: Array<G::Scalar>>(
     b: &Bound<'py, PyAny>,
     out_tail: &[usize],
     f: impl Fn(&G, &G) -> O + Send + Sync,
+    pairs: Option<impl Fn(&[G::Scalar], &[G::Scalar], &mut [G::Scalar]) + Sync + Send>,
 ) -> PyResult<Bound<'py, PyArrayDyn<G::Scalar>>>
 where
     G::Scalar: Float,
 {
     let pn = names(gid).0;
     let p = [G::PARAMS];
-    bin::<G::Scalar, G::Params, G::Params, O, true>(
+    bin::<G::Scalar, G::Params, G::Params, O, G::Params, true>(
         py,
         (a, pn, &p),
         (b, pn, &p),
@@ -841,6 +824,8 @@ where
         None,
         #[inline(always)]
         |x, y| f(&el::<G>(x), &el::<G>(y)),
+        None::<NoPrepared<G::Params, G::Scalar>>,
+        pairs,
     )
 }
 
@@ -853,19 +838,14 @@ fn compose_k<'py, G: LieGroup>(
 where
     G::Scalar: Float,
 {
-    type Never<A, T> = (fn(&A) -> A, fn(&A, &[T], &mut [T]));
-    let pn = names(gid).0;
-    let p = [G::PARAMS];
-    bin_prepared::<G::Scalar, G::Params, G::Params, G::Params, G::Params, true>(
+    pair::<G, G::Params>(
         py,
-        (a, pn, &p),
-        (b, pn, &p),
-        &p,
-        None,
-        None,
+        gid,
+        a,
+        b,
+        &[G::PARAMS],
         #[inline(always)]
-        |x, y| el::<G>(x).compose(&el::<G>(y)).params(),
-        None::<Never<G::Params, G::Scalar>>,
+        |x, y| x.compose(y).params(),
         // element-wise pairs: the vectorized `compose_many` (the same bits)
         Some(G::compose_many),
     )
@@ -889,6 +869,7 @@ where
         &[G::PARAMS],
         #[inline(always)]
         |x, y| x.between(y).params(),
+        None::<NoPairs<G::Scalar>>,
     )
     .map(freeze)
 }
@@ -917,6 +898,7 @@ where
                 x.minus_right(y)
             }
         },
+        None::<NoPairs<G::Scalar>>,
     )
     .map(|a| a.into_any())
 }
@@ -1084,7 +1066,7 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    bin_prepared::<G::Scalar, G::Params, G::Point, G::Point, G::ActPrepared, false>(
+    bin::<G::Scalar, G::Params, G::Point, G::Point, G::ActPrepared, false>(
         py,
         (x, names(gid).0, &z.p),
         (p, "points", &z.n),

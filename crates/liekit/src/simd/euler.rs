@@ -472,8 +472,8 @@ unsafe fn angles4(seq: &EulerSeq, q: [F64x4; 4], tol: f64) -> ([F64x4; 3], F64x4
 /// angles round to float32 as the double-word path's do, but where the exact
 /// angle is within ~1e-12 relative of a float32 rounding boundary. The three
 /// `atan2` are float32 grade ([`super::math::atan2_coarse`], relative error
-/// < 3e-13). Returned
-/// lock flags are all false (locked lanes are not on this path).
+/// < 3e-13). Returned lock flags are all false (locked lanes are not on this
+/// path).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline]
