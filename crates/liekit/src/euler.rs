@@ -30,7 +30,7 @@
 //! `hypot(a, b) = 0`), where the split is undetermined, is the third angle set
 //! to zero. [`lock_tolerance`] decides which elements are *reported* as locked.
 
-use crate::quat::{self, Quat};
+use crate::quat::Quat;
 use crate::real::Real;
 use core::fmt;
 
@@ -52,26 +52,81 @@ pub struct EulerSeq {
 /// cosine; the flag is `true` when the product enters with a minus sign.
 type Terms = [[(u8, bool); 2]; 4];
 
-/// The [`Terms`] of a sequence: the products of the basis unit quaternions
-/// (`±1` entries, exact in any float type) for each of the eight choices.
-fn product_terms(axes: &[usize; 3], extrinsic: bool) -> Terms {
-    let order = if extrinsic { [2, 1, 0] } else { [0, 1, 2] };
-    let unit = |f: usize, vector: bool| {
-        let mut e = [0.0f64; 4];
-        e[if vector { axes[order[f]] } else { 3 }] = 1.0;
-        e
-    };
+/// The [`Terms`] of a sequence whose factors, in product order (the axes
+/// reversed for an extrinsic sequence), turn about the axes `p`: each of the
+/// eight products of basis unit quaternions (`1` for a cosine, the factor's
+/// axis `i`, `j` or `k` for a sine) is `±` one basis element, which names the
+/// component it goes to and its sign. Integer arithmetic, so the kernels can
+/// take it as a constant ([`terms_code`]).
+pub(crate) const fn product_terms(p: [usize; 3]) -> Terms {
     let mut terms = [[(0u8, false); 2]; 4];
     let mut count = [0usize; 4];
-    for choice in 0..8u8 {
-        let v = [choice & 1 != 0, choice & 2 != 0, choice & 4 != 0];
-        let e = quat::mul(&quat::mul(&unit(0, v[0]), &unit(1, v[1])), &unit(2, v[2]));
-        let k = (0..4).find(|&k| e[k] != 0.0).unwrap_or(3);
+    let mut choice = 0u8;
+    while choice < 8 {
+        let (e, n1) = basis_mul(factor(p, choice, 0), factor(p, choice, 1));
+        let (k, n2) = basis_mul(e, factor(p, choice, 2));
         // each component receives exactly two products (checked in the tests)
-        terms[k][count[k].min(1)] = (choice, e[k] < 0.0);
+        let t = if count[k] == 0 { 0 } else { 1 };
+        terms[k][t] = (choice, n1 != n2);
         count[k] += 1;
+        choice += 1;
     }
     terms
+}
+
+/// Factor `f`'s basis element in product `choice`: its axis for a sine (bit
+/// `f` set), `3` (the unit `1`) for a cosine.
+const fn factor(p: [usize; 3], choice: u8, f: usize) -> usize {
+    if choice >> f & 1 == 1 {
+        p[f]
+    } else {
+        3
+    }
+}
+
+/// The product of two basis unit quaternions (`0, 1, 2` = `i, j, k`, `3` =
+/// `1`) as `(basis element, negative)`: `i j = k`, `j i = −k`, `i i = −1`, ….
+const fn basis_mul(a: usize, b: usize) -> (usize, bool) {
+    if a == 3 {
+        (b, false)
+    } else if b == 3 {
+        (a, false)
+    } else if a == b {
+        (3, true)
+    } else {
+        (3 - a - b, (a + 1) % 3 != b)
+    }
+}
+
+/// [`Terms`] packed in a `u32` (four bits a product: the choice, then the
+/// sign) for a const generic parameter: component `k`'s term `t` at bits
+/// `8k + 4t`.
+pub(crate) const fn terms_code(t: &Terms) -> u32 {
+    let mut code = 0u32;
+    let mut k = 0;
+    while k < 8 {
+        let (choice, neg) = t[k / 2][k % 2];
+        code |= (choice as u32 | (neg as u32) << 3) << (4 * k);
+        k += 1;
+    }
+    code
+}
+
+/// Component `k`'s term `t` of a [`terms_code`].
+#[inline(always)]
+pub(crate) const fn code_term(code: u32, k: usize, t: usize) -> (u8, bool) {
+    let b = code >> (4 * (2 * k + t));
+    ((b & 7) as u8, b & 8 != 0)
+}
+
+/// The axes of a sequence's factors in product order (see [`product_terms`]).
+pub(crate) fn product_order(seq: &EulerSeq) -> [usize; 3] {
+    let a = seq.axes;
+    if seq.extrinsic {
+        [a[2], a[1], a[0]]
+    } else {
+        a
+    }
 }
 
 /// Why a string is not an Euler sequence.
@@ -131,11 +186,13 @@ impl EulerSeq {
         if axes[0] == axes[1] || axes[1] == axes[2] {
             return bad("two consecutive axes are equal");
         }
-        Ok(EulerSeq {
+        let mut seq = EulerSeq {
             axes,
             extrinsic: lower,
-            terms: product_terms(&axes, lower),
-        })
+            terms: [[(0, false); 2]; 4],
+        };
+        seq.terms = product_terms(product_order(&seq));
+        Ok(seq)
     }
 
     /// `true` for proper Euler sequences (first axis = last axis, e.g. `"zxz"`).
@@ -713,6 +770,11 @@ mod tests {
                     for &(c, _) in pair {
                         seen[k] |= 1 << c;
                     }
+                }
+                // the packed form the kernels take gives the same terms back
+                let code = terms_code(&s.terms);
+                for (k, pair) in s.terms.iter().enumerate() {
+                    assert_eq!([code_term(code, k, 0), code_term(code, k, 1)], *pair);
                 }
                 // the eight products are split two per component
                 assert_eq!(seen.iter().map(|m| m.count_ones()).sum::<u32>(), 8, "{s:?}");

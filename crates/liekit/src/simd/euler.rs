@@ -22,6 +22,8 @@ use crate::real::Real;
 
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{F64x4, Lanes};
+#[cfg(target_arch = "x86_64")]
+use crate::euler::code_term;
 
 /// [`crate::euler::to_quat`] of `n` angle triples (`3n` values, in sequence
 /// order) into `n` quaternions (`4n`). Returns whether every angle was
@@ -44,11 +46,50 @@ pub fn to_quat_many<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> boo
     finite
 }
 
-/// Blocks of four elements ([`quats`]); float32 converted to float64 lanes
-/// and back.
+/// [`to_quat_terms`] for the sequence's terms as a constant: one
+/// instance for each of the twelve product orders, so the kernel picks its
+/// products and signs at compile time (10% off float32 `from_euler`,
+/// `bench/NOTES.md` §25).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn to_quat_avx2<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> bool {
+    use crate::euler::{product_order, product_terms, terms_code};
+    macro_rules! by_order {
+        ($($p:expr),*) => {
+            match product_order(seq) {
+                $(p if p == $p => {
+                    to_quat_terms::<T, { terms_code(&product_terms($p)) }>(seq, angles, out)
+                })*
+                p => unreachable!("{p:?} is not the product order of an Euler sequence"),
+            }
+        };
+    }
+    by_order!(
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+        [0, 1, 0],
+        [0, 2, 0],
+        [1, 0, 1],
+        [1, 2, 1],
+        [2, 0, 2],
+        [2, 1, 2]
+    )
+}
+
+/// Blocks of four elements ([`quats`]); float32 converted to float64 lanes
+/// and back. `CODE` is the sequence's terms ([`crate::euler::terms_code`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn to_quat_terms<T: Real, const CODE: u32>(
+    seq: &EulerSeq,
+    angles: &[T],
+    out: &mut [T],
+) -> bool {
     use core::arch::x86_64::*;
     let mut finite = true;
     // the elements a lane cannot take, by `to_quat`
@@ -65,7 +106,7 @@ unsafe fn to_quat_avx2<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> 
     };
     if let Some((a, q)) = super::same_type::<T, f64>(angles, out) {
         super::blocks(4, a, 3, q, 4, 0.0, |p, o| {
-            let (r, ok) = quats(seq, F64x4::load3(p));
+            let (r, ok) = quats::<CODE>(seq, F64x4::load3(p));
             F64x4::store4(r, o);
             fix(ok, p as *const T, o as *mut T);
         });
@@ -73,7 +114,7 @@ unsafe fn to_quat_avx2<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> 
         super::blocks(4, a, 3, q, 4, 0.0, |p, o| {
             let v = super::lanes::load3_ps(p);
             let wide = |x: __m128| F64x4(_mm256_cvtps_pd(x));
-            let (r, ok) = quats_plain(seq, [wide(v[0]), wide(v[1]), wide(v[2])]);
+            let (r, ok) = quats_plain::<CODE>(seq, [wide(v[0]), wide(v[1]), wide(v[2])]);
             let narrow = |x: F64x4| _mm256_cvtpd_ps(x.0);
             let r = [narrow(r[0]), narrow(r[1]), narrow(r[2]), narrow(r[3])];
             let r = super::lanes::transpose4_ps(r);
@@ -135,10 +176,10 @@ macro_rules! half_angle_parts {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-unsafe fn quats(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
+unsafe fn quats<const CODE: u32>(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
     let (part, ok) = half_angle_parts!(seq, a, super::math::sincos);
     let component = |k: usize| {
-        let [(c1, n1), (c2, n2)] = seq.terms[k];
+        let [(c1, n1), (c2, n2)] = [code_term(CODE, k, 0), code_term(CODE, k, 1)];
         let (x, lx) = triple(&part, c1, n1);
         let (y, ly) = triple(&part, c2, n2);
         // two_sum(x, y), then the low parts
@@ -163,7 +204,7 @@ unsafe fn quats(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-unsafe fn quats_plain(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
+unsafe fn quats_plain<const CODE: u32>(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
     let (part, ok) = half_angle_parts!(seq, a, super::math::sincos_coarse);
     let triple = |choice: u8, negative: bool| {
         let x = part[0][(choice & 1) as usize];
@@ -178,7 +219,7 @@ unsafe fn quats_plain(seq: &EulerSeq, a: [F64x4; 3]) -> ([F64x4; 4], F64x4) {
     };
     // (+ 0: a zero component is +0, as `to_quat`'s double-word sum gives it)
     let component = |k: usize| {
-        let [(c1, n1), (c2, n2)] = seq.terms[k];
+        let [(c1, n1), (c2, n2)] = [code_term(CODE, k, 0), code_term(CODE, k, 1)];
         triple(c1, n1).add(triple(c2, n2)).add(F64x4::splat(0.0))
     };
     let q = [component(0), component(1), component(2), component(3)];
