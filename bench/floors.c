@@ -59,6 +59,129 @@ static const double X_MINUS_SIN[14] = {
 #define EPS4 1.8581364e-2
 #include "floors.c" /* this file again, for T */
 
+/* ------------------------------------------ accuracy-matched Euler floors
+ *
+ * The plain floors above skip what keeps liekit's Euler angles within
+ * 3.5 eps: these add exactly that and nothing else, so that liekit / floor
+ * measures the code around the formula, not the formula's accuracy
+ * (bench/percore.py measures both floors' errors against mpmath).
+ *
+ * - as_euler_xyz_dw_f64: the plain floor with liekit's double-word
+ *   arguments (euler.rs from_quat_dd: a, b, c, d by two_sum, the hypots as
+ *   double-word square roots, the products bc ∓ ad, ac ± bd double-word,
+ *   each atan2 corrected by its arguments' low parts). The double-word part
+ *   is compiled without -ffast-math (which would cancel two_sum's error
+ *   terms); the atan2 loops keep libmvec.
+ * - as_euler_xyz_dw_f32: liekit's float32 closed forms in double (each
+ *   argument one double rounding of exact float32 products), double atan2.
+ * - from_euler_xyz_dw_f32: double sin / cos of the float32 half angles,
+ *   double products, one rounding to float (liekit's float32 path).
+ */
+
+#define DW_BLK 32
+#define MIN_DW(a, b) ((a) < (b) ? (a) : (b))
+
+#pragma GCC push_options
+#pragma GCC optimize("no-fast-math")
+typedef struct {
+    double hi, lo;
+} dd;
+static inline dd dd_two_sum(double a, double b) {
+    double s = a + b, bb = s - a;
+    return (dd){s, (a - (s - bb)) + (b - bb)};
+}
+static inline dd dd_norm(double hi, double lo) {
+    double s = hi + lo;
+    return (dd){s, lo - (s - hi)};
+}
+static inline dd dd_add(dd x, dd y) {
+    dd s = dd_two_sum(x.hi, y.hi);
+    return dd_norm(s.hi, s.lo + (x.lo + y.lo));
+}
+static inline dd dd_neg(dd x) { return (dd){-x.hi, -x.lo}; }
+static inline dd dd_mul(dd x, dd y) {
+    double p = x.hi * y.hi, e = fma(x.hi, y.hi, -p);
+    return dd_norm(p, e + (x.hi * y.lo + x.lo * y.hi));
+}
+static inline dd dd_hypot(dd a, dd b) {
+    dd q = dd_add(dd_mul(a, a), dd_mul(b, b));
+    double r = sqrt(q.hi), p = r * r, e = fma(r, r, -p);
+    return dd_norm(r, (((q.hi - p) - e) + q.lo) / (2.0 * r));
+}
+/* the three atan2's double-word arguments of m quaternions: yh, yl, xh, xl
+ * (each 3 * DW_BLK, angle k of element j at 3 j + k) */
+__attribute__((noinline)) static void dw_args(const double *p, long m, double *yh, double *yl,
+                                              double *xh, double *xl) {
+    for (long j = 0; j < m; j++) {
+        double x = p[4 * j], y = p[4 * j + 1], z = p[4 * j + 2], w = p[4 * j + 3];
+        dd a = dd_two_sum(w, -y), b = dd_two_sum(x, z);
+        dd c = dd_two_sum(y, w), d = dd_two_sum(z, -x);
+        dd hab = dd_hypot(a, b), hcd = dd_hypot(c, d);
+        dd bc = dd_mul(b, c), ad = dd_mul(a, d), ac = dd_mul(a, c), bd = dd_mul(b, d);
+        dd ys[3] = {dd_add(bc, dd_neg(ad)), dd_add(hcd, dd_neg(hab)), dd_add(bc, ad)};
+        dd xs[3] = {dd_add(ac, bd), dd_add(hcd, hab), dd_add(ac, dd_neg(bd))};
+        for (int k = 0; k < 3; k++) {
+            yh[3 * j + k] = ys[k].hi, yl[3 * j + k] = ys[k].lo;
+            xh[3 * j + k] = xs[k].hi, xl[3 * j + k] = xs[k].lo;
+        }
+    }
+}
+#pragma GCC pop_options
+
+void as_euler_xyz_dw_f64(const double *restrict q, double *restrict e, long n) {
+    for (long i0 = 0; i0 < n; i0 += DW_BLK) {
+        long m = MIN_DW(DW_BLK, n - i0);
+        double yh[3 * DW_BLK], yl[3 * DW_BLK], xh[3 * DW_BLK], xl[3 * DW_BLK], r[3 * DW_BLK];
+        dw_args(q + 4 * i0, m, yh, yl, xh, xl);
+        for (long j = 0; j < 3 * m; j++) r[j] = atan2(yh[j], xh[j]);
+        double *o = e + 3 * i0;
+        for (long j = 0; j < 3 * m; j++) {
+            double t = r[j] + (xh[j] * yl[j] - yh[j] * xl[j]) / (xh[j] * xh[j] + yh[j] * yh[j]);
+            o[j] = j % 3 == 1 ? 2.0 * t : t;
+        }
+    }
+}
+
+void as_euler_xyz_dw_f32(const float *restrict q, float *restrict e, long n) {
+    for (long i0 = 0; i0 < n; i0 += DW_BLK) {
+        long m = MIN_DW(DW_BLK, n - i0);
+        const float *p = q + 4 * i0;
+        double ys[3 * DW_BLK], xs[3 * DW_BLK], r[3 * DW_BLK];
+        for (long j = 0; j < m; j++) {
+            double x = p[4 * j], y = p[4 * j + 1], z = p[4 * j + 2], w = p[4 * j + 3];
+            double a = w - y, b = x + z, c = y + w, d = z - x;
+            double hab = sqrt(a * a + b * b), hcd = sqrt(c * c + d * d);
+            ys[3 * j] = 2.0 * fma(w, x, y * z);
+            xs[3 * j] = (w * w - x * x) + (z * z - y * y);
+            ys[3 * j + 1] = 2.0 * fma(w, y, -(x * z));
+            xs[3 * j + 1] = hab * hcd;
+            ys[3 * j + 2] = 2.0 * fma(w, z, x * y);
+            xs[3 * j + 2] = (w * w + x * x) - (y * y + z * z);
+        }
+        for (long j = 0; j < 3 * m; j++) r[j] = atan2(ys[j], xs[j]);
+        for (long j = 0; j < 3 * m; j++) e[3 * i0 + j] = (float)r[j];
+    }
+}
+
+void from_euler_xyz_dw_f32(const float *restrict e, float *restrict q, long n) {
+    for (long i0 = 0; i0 < n; i0 += DW_BLK) {
+        long m = MIN_DW(DW_BLK, n - i0);
+        const float *a = e + 3 * i0;
+        float *o = q + 4 * i0;
+        double s[3 * DW_BLK], c[3 * DW_BLK];
+        for (long j = 0; j < 3 * m; j++) s[j] = sin(0.5 * (double)a[j]);
+        for (long j = 0; j < 3 * m; j++) c[j] = cos(0.5 * (double)a[j]);
+        for (long j = 0; j < m; j++) {
+            double sx = s[3 * j], sy = s[3 * j + 1], sz = s[3 * j + 2];
+            double cx = c[3 * j], cy = c[3 * j + 1], cz = c[3 * j + 2];
+            o[4 * j] = (float)(cz * cy * sx - sz * sy * cx);
+            o[4 * j + 1] = (float)(cz * sy * cx + sz * cy * sx);
+            o[4 * j + 2] = (float)(sz * cy * cx - cz * sy * sx);
+            o[4 * j + 3] = (float)(cz * cy * cx + sz * sy * sx);
+        }
+    }
+}
+
 #else /* ---------------------------------------------- the kernels, for T */
 
 #define T FLOOR_T

@@ -11,6 +11,10 @@ NumPy is imported; liekit through ``set_num_threads(1)``), float64 and float32
 
 * the best peer (scipy, numpy-quaternion or the plain NumPy formula) and
   peer / liekit;
+* for the Euler angles, an **accuracy-matched floor** (the plain floor plus
+  what keeps liekit's error bound: double-word arguments, double evaluation of
+  float32) and the floors' measured errors against mpmath (``tests/liekit_ref``,
+  mpmath from the ``bench`` or ``test`` extras; without it that table says so);
 * a **floor**: a plain fused C loop of the same formula (``bench/floors.c``,
   compiled now with ``cc -O3 -march=native -ffast-math``, sin / cos / atan2
   blocked so they vectorize through libmvec), writing a new array as liekit
@@ -44,7 +48,9 @@ import ctypes  # noqa: E402
 import importlib.util  # noqa: E402
 import shutil  # noqa: E402
 import subprocess  # noqa: E402
+import sys  # noqa: E402
 import tempfile  # noqa: E402
+import warnings  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -132,18 +138,28 @@ FLOORS = {
 }
 
 
+# accuracy-matched floors (bench/floors.c): the plain floor plus exactly what
+# keeps liekit's Euler angles accurate (double-word arguments in float64, the
+# float32 formulas in double); {op: {dtype: kernel}}
+MATCHED = {
+    "SO3 as_euler": {np.float64: "as_euler_xyz_dw_f64", np.float32: "as_euler_xyz_dw_f32"},
+    "SO3 from_euler": {np.float32: "from_euler_xyz_dw_f32"},
+}
+
+
 def _array(x, dt):
     """The float buffer of a liekit object (its params) or of an array."""
     x = getattr(x, "params", x)
     return np.ascontiguousarray(np.asarray(x), dtype=dt)
 
 
-def floor_call(lib, op: str, inputs: dict, n: int, dt):
-    """A zero-argument callable running the C floor of ``op`` on the same
-    inputs as liekit's row, allocating its output (``np.empty``) inside."""
+def floor_call(lib, op: str, inputs: dict, n: int, dt, matched: bool = False):
+    """A zero-argument callable running the C floor of ``op`` (its
+    accuracy-matched floor, ``MATCHED``, if ``matched``) on the same inputs as
+    liekit's row, allocating its output (``np.empty``) inside."""
     kernel, shape, names, _ = FLOORS[op]
     sfx = "_f64" if dt == np.float64 else "_f32"
-    fn = getattr(lib, kernel + sfx)
+    fn = getattr(lib, MATCHED[op][dt] if matched else kernel + sfx)
     fn.restype = None
     fn.argtypes = [ctypes.c_void_p] * (len(names) + 1) + [ctypes.c_long]
     bufs = [_array(inputs[k], dt) for k in names]
@@ -218,6 +234,111 @@ def edge_checks(lib) -> list[tuple[str, type, bool, str]]:
     return res
 
 
+# ------------------------------------------- the Euler floors' accuracy
+
+
+def _reference():
+    """``(liekit_ref.reference, liekit_ref.metrics)``, the tests' mpmath
+    reference, or ``(None, why)``."""
+    if importlib.util.find_spec("mpmath") is None:
+        return None, "mpmath is not installed (pip install -e '.[bench]')"
+    tests = str(ROOT / "tests")
+    if tests not in sys.path:
+        sys.path.insert(0, tests)
+    ref = importlib.import_module("liekit_ref.reference")
+    return ref, importlib.import_module("liekit_ref.metrics")
+
+
+def euler_inputs(quick: bool, seed: int = 11) -> dict:
+    """Angles of the ``"xyz"`` sequence: random (middle angle in (−π/2, π/2))
+    and near lock (the middle angle 1e-1 … 1e-7 rad from ±π/2, random outer
+    angles): ``{family: (k, 3) float64 angles}``."""
+    rng = np.random.default_rng(seed)
+    m = 40 if quick else 500
+    rand = np.stack(
+        [rng.uniform(-np.pi, np.pi, m), rng.uniform(-1.5, 1.5, m), rng.uniform(-np.pi, np.pi, m)],
+        axis=1,
+    )
+    d = np.repeat(10.0 ** -np.arange(1, 8), 4 if quick else 100)
+    mid = rng.choice([-1.0, 1.0], len(d)) * (np.pi / 2 - d)
+    near = np.stack(
+        [rng.uniform(-np.pi, np.pi, len(d)), mid, rng.uniform(-np.pi, np.pi, len(d))], 1
+    )
+    return {"random": rand, "1e-1 … 1e-7 rad from lock": near}
+
+
+def _euler_impls(lib, op: str, x, dt) -> dict:
+    """``{name: callable}`` of the plain floor, the matched floor and liekit
+    for ``op`` ("as_euler": ``x`` quaternions; "from_euler": angles), sequence
+    ``"xyz"``; the floors only with a compiled ``lib``, the matched one only
+    where ``MATCHED`` has it."""
+    row, key = ("SO3 as_euler", "a") if op == "as_euler" else ("SO3 from_euler", "e")
+    impls = {}
+    if lib is not None:
+        impls["plain floor"] = floor_call(lib, row, {key: x}, len(x), dt)
+        if dt in MATCHED[row]:
+            impls["matched floor"] = floor_call(lib, row, {key: x}, len(x), dt, matched=True)
+    if op == "as_euler":
+        impls["liekit"] = lambda: SO3.from_quat(x).as_euler("xyz")
+    else:
+        impls["liekit"] = lambda: SO3.from_euler("xyz", x).params
+    return impls
+
+
+def euler_accuracy(lib, quick: bool) -> list[str]:
+    """Max error (eps) against mpmath of the plain floor, the accuracy-matched
+    floor and liekit on :func:`euler_inputs`, float64 and float32: as_euler's
+    backward error (the angle between the input rotation and the exact
+    rotation of the returned angles) and its round trip (the same angle for
+    liekit's ``from_euler`` of the returned angles), from_euler's relative
+    error (the quaternion, up to sign)."""
+    ref, metrics = _reference()
+    if ref is None:
+        return [f"not measured: {metrics}"]
+    out = [
+        "| operation | dtype | inputs | plain floor | matched floor | liekit |",
+        "|---|---|---|---:|---:|---:|",
+    ]
+    names = ("plain floor", "matched floor", "liekit")
+    for dt in (np.float64, np.float32):
+        eps = float(np.finfo(dt).eps)
+        for fam, ang in euler_inputs(quick).items():
+            # as_euler of the exact rotations of the angles, rounded to dt
+            q = np.array([[float(v) for v in ref.euler_quat("xyz", a)] for a in ang], dt)
+            impls = _euler_impls(lib, "as_euler", q, dt)
+            cells = []
+            for name in names:
+                if name not in impls:
+                    cells.append("–")
+                    continue
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")  # gimbal-lock warnings
+                    got = np.asarray(impls[name](), np.float64).astype(dt)
+                    back = SO3.from_euler("xyz", got).params
+                pairs = zip(q, got, back, strict=True)
+                e = [
+                    (ref.rot_angle(qi, ref.euler_quat("xyz", gi)), ref.rot_angle(qi, bi))
+                    for qi, gi, bi in pairs
+                ]
+                cells.append(" / ".join(f"{float(max(v)) / eps:.2f}" for v in zip(*e, strict=True)))
+            row = f"| as_euler (backward / round trip) | {np.dtype(dt).name} | {fam} | "
+            out.append(row + " | ".join(cells) + " |")
+            # from_euler of the angles rounded to dt
+            a = ang.astype(dt)
+            exact = [ref.euler_quat("xyz", ai) for ai in a]
+            impls = _euler_impls(lib, "from_euler", a, dt)
+            cells = []
+            for name in names:
+                if name not in impls:
+                    cells.append("–")
+                    continue
+                got = np.asarray(impls[name](), np.float64)
+                e = max(metrics.err_quat(g, r, eps) for g, r in zip(got, exact, strict=True))
+                cells.append(f"{e:.2f}")
+            out.append(f"| from_euler | {np.dtype(dt).name} | {fam} | " + " | ".join(cells) + " |")
+    return out
+
+
 # ------------------------------------------------------------- the run
 
 
@@ -227,6 +348,29 @@ def fmt(t: float | None, n: int) -> str:
 
 def ratio(a: float | None, b: float | None) -> str:
     return "–" if a is None or b is None else f"{a / b:.2f}×"
+
+
+def matched_table(rows: list[dict], n: int) -> list[str]:
+    """The rows that have an accuracy-matched floor (``MATCHED``): liekit
+    beside its plain and its matched floor."""
+    out = [
+        "",
+        f"Accuracy-matched floors, N = {n:,} (ns per element; the errors of each floor are "
+        "under *Euler floors' accuracy* below):",
+        "",
+        "| operation | dtype | liekit | plain floor | liekit / plain floor | matched floor "
+        "| liekit / matched floor |",
+        "|---|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        for dt, sfx in ((np.float64, ""), (np.float32, "32")):
+            if dt not in MATCHED.get(r["op"], {}):
+                continue
+            t, plain, m = r["liekit" + sfx], r["floor" + sfx], r["mfloor" + sfx]
+            cells = [np.dtype(dt).name, fmt(t, n), fmt(plain, n), ratio(t, plain)]
+            cells += [fmt(m, n), ratio(t, m)]
+            out.append(f"| {r['op']} | " + " | ".join(cells) + " |")
+    return out
 
 
 def bench(sizes, budget: float, quick: bool) -> list[str]:
@@ -307,6 +451,15 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 checks.append(msg)
                 if ok:
                     r[key] = run.median_time(call, n, budget)
+                r["m" + key] = None
+                if dt in MATCHED.get(op, {}):
+                    call = floor_call(lib, op, inputs, n, dt, matched=True)
+                    err = floor_error(op, call(), cases[op]["liekit"](), dt)
+                    ok, msg = check_message(op, dt, f"N = {n:,}, accuracy-matched floor", err)
+                    print(msg, flush=True)
+                    checks.append(msg)
+                    if ok:
+                        r["m" + key] = run.median_time(call, n, budget)
             rows.append(r)
         show_bw = bw is not None and n >= 100_000
         tables.append("")
@@ -342,7 +495,18 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 ratio(t, t32),
             ]
             tables.append(f"| {op} | " + " | ".join(cells) + " |")
+        tables += matched_table(rows, n)
     for s in tables:
+        out(s)
+    out()
+    out(
+        'Euler floors\' accuracy (max error in eps against mpmath, sequence "xyz"; as_euler: '
+        "the angle between the input rotation and the exact rotation of the returned angles, "
+        "the accuracy report's measure, bound 4 eps, 3.5 for the round trip; from_euler: the "
+        "quaternion's relative error):"
+    )
+    out()
+    for s in euler_accuracy(lib, quick):
         out(s)
     out()
     out("Floor accuracy checks (before timing; quaternions compared up to sign):")
@@ -377,6 +541,15 @@ HOW_TO_READ = """\
   the formula alone: 1.0× means nothing. Before it was timed, each floor was
   compared with liekit's output on the same input (list above); a floor that
   failed would show `–`.
+* **Accuracy-matched floors** (the Euler rows): the plain floors skip what
+  keeps liekit's Euler angles accurate, so beside them the benchmark times a
+  floor that adds exactly that (`bench/floors.c`: float64 `as_euler` with
+  liekit's double-word `atan2` arguments; float32 `as_euler` and
+  `from_euler` with liekit's float32 formulas evaluated in double), and
+  measures every floor's error against mpmath (*Euler floors' accuracy*:
+  random rotations and 1e-1 … 1e-7 rad from gimbal lock). A floor above the
+  bounds (4 eps; 3.5 for the round trip) computes a less accurate answer than
+  liekit must, so liekit / that floor is not a like-for-like ratio.
 * `from_quat+as_matrix`'s floor is fused (normalize and build the matrix in
   one pass, one output); liekit's row makes the intermediate rotation.
 * **copy floor** (N = 1e6, the memory-bound operations of `run.TRAFFIC`):

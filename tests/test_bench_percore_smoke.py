@@ -48,3 +48,23 @@ def test_percore_quick_runs_every_operation():
         for ln in checks:
             op = ln[len("floor check ") :].split(",")[0]
             assert rows[op].split("|")[5].strip() != "–", op
+    # the Euler floors' accuracy (mpmath is a test extra): liekit's own errors
+    # within the bounds, every floor measured when the floors compiled
+    acc = [
+        ln.split("|")[1:-1]
+        for ln in text.splitlines()
+        if ln.startswith(("| as_euler (", "| from_euler |"))
+    ]
+    assert len(acc) == 8, acc  # two operations × two dtypes × two input families
+    for op, _dtype, _inputs, plain, _matched, mine in (map(str.strip, c) for c in acc):
+        if op.startswith("as_euler"):
+            back, trip = (float(v) for v in mine.split(" / "))
+            assert back <= 4 and trip <= 3.5, (op, mine)
+        else:
+            assert float(mine) <= 4, (op, mine)
+        if "floors: not built" not in text:
+            assert plain != "–", (op, plain)
+    # the accuracy-matched floors were timed beside the plain ones
+    if "floors: not built" not in text:
+        matched = [ln for ln in text.splitlines() if ln.startswith("| SO3 as_euler | float")]
+        assert len(matched) == 2 and all("–" not in ln for ln in matched), matched
