@@ -299,43 +299,44 @@ def euler_accuracy(lib, quick: bool) -> list[str]:
         "| operation | dtype | inputs | plain floor | matched floor | liekit |",
         "|---|---|---|---:|---:|---:|",
     ]
-    names = ("plain floor", "matched floor", "liekit")
+
+    def cells(impls: dict, measure) -> str:
+        # the measure of each implementation's output, "–" for a missing one
+        names = ("plain floor", "matched floor", "liekit")
+        return " | ".join(measure(impls[k]()) if k in impls else "–" for k in names)
+
     for dt in (np.float64, np.float32):
         eps = float(np.finfo(dt).eps)
+        name = np.dtype(dt).name
         for fam, ang in euler_inputs(quick).items():
             # as_euler of the exact rotations of the angles, rounded to dt
             q = np.array([[float(v) for v in ref.euler_quat("xyz", a)] for a in ang], dt)
-            impls = _euler_impls(lib, "as_euler", q, dt)
-            cells = []
-            for name in names:
-                if name not in impls:
-                    cells.append("–")
-                    continue
+
+            def backward_and_trip(got, q=q, dt=dt, eps=eps):
+                got = np.asarray(got, np.float64).astype(dt)
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")  # gimbal-lock warnings
-                    got = np.asarray(impls[name](), np.float64).astype(dt)
                     back = SO3.from_euler("xyz", got).params
-                pairs = zip(q, got, back, strict=True)
                 e = [
                     (ref.rot_angle(qi, ref.euler_quat("xyz", gi)), ref.rot_angle(qi, bi))
-                    for qi, gi, bi in pairs
+                    for qi, gi, bi in zip(q, got, back, strict=True)
                 ]
-                cells.append(" / ".join(f"{float(max(v)) / eps:.2f}" for v in zip(*e, strict=True)))
-            row = f"| as_euler (backward / round trip) | {np.dtype(dt).name} | {fam} | "
-            out.append(row + " | ".join(cells) + " |")
+                return " / ".join(f"{float(max(v)) / eps:.2f}" for v in zip(*e, strict=True))
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # gimbal-lock warnings
+                row = cells(_euler_impls(lib, "as_euler", q, dt), backward_and_trip)
+            out.append(f"| as_euler (backward / round trip) | {name} | {fam} | {row} |")
             # from_euler of the angles rounded to dt
             a = ang.astype(dt)
             exact = [ref.euler_quat("xyz", ai) for ai in a]
-            impls = _euler_impls(lib, "from_euler", a, dt)
-            cells = []
-            for name in names:
-                if name not in impls:
-                    cells.append("–")
-                    continue
-                got = np.asarray(impls[name](), np.float64)
-                e = max(metrics.err_quat(g, r, eps) for g, r in zip(got, exact, strict=True))
-                cells.append(f"{e:.2f}")
-            out.append(f"| from_euler | {np.dtype(dt).name} | {fam} | " + " | ".join(cells) + " |")
+
+            def rel(got, exact=exact, eps=eps):
+                pairs = zip(np.asarray(got, np.float64), exact, strict=True)
+                return f"{max(metrics.err_quat(g, r, eps) for g, r in pairs):.2f}"
+
+            row = cells(_euler_impls(lib, "from_euler", a, dt), rel)
+            out.append(f"| from_euler | {name} | {fam} | {row} |")
     return out
 
 
