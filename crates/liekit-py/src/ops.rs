@@ -570,17 +570,10 @@ where
     G::Scalar: Float,
 {
     let z = dims::<G>();
-    un::<G::Scalar, G::Params, G::Matrix, false>(
-        py,
-        x,
-        names(gid).0,
-        &z.p,
-        &z.mm,
-        out,
-        None,
-        #[inline(always)]
-        |p| el::<G>(p).to_matrix(),
-    )
+    un_blocks::<G::Scalar, false>(py, x, names(gid).0, &z.p, &z.mm, out, None, |a, o| {
+        G::to_matrix_many(a, o);
+        true
+    })
     .map(|a| a.into_any())
 }
 
@@ -720,15 +713,7 @@ where
 {
     let pn = names(gid).0;
     let z = dims::<G>();
-    construct::<G, G::Params>(
-        py,
-        x,
-        pn,
-        singular(pn),
-        &z.p,
-        #[inline(always)]
-        |p| G::from_params(p),
-    )
+    construct_many::<G>(py, x, pn, singular(pn), &z.p, G::from_params_many)
 }
 
 fn from_matrix_k<'py, G: LieGroup>(
@@ -752,21 +737,7 @@ where
             |m| Ok(G::from_matrix_unchecked(m)),
         )
     } else {
-        let inp = Input::<G::Scalar>::new(m, "matrices", &z.mm)?;
-        let out = new_out::<G::Scalar>(py, inp.batch, &[G::PARAMS])?;
-        let o = out_slice(&out);
-        let data = inp.data();
-        run(py, inp.len(), || {
-            batch::try_map_blocks::<G::Scalar, true>(
-                data,
-                G::Matrix::LEN,
-                o,
-                G::PARAMS,
-                G::from_matrix_many,
-            )
-        })
-        .map_err(|e| bad("matrix", inp.batch, e))?;
-        Ok(freeze(out))
+        construct_many::<G>(py, m, "matrices", "matrix", &z.mm, G::from_matrix_many)
     }
 }
 
@@ -782,17 +753,32 @@ fn construct<'py, G: LieGroup, A: Array<G::Scalar>>(
 where
     G::Scalar: Float,
 {
+    construct_many::<G>(py, x, plural, name, tail, |i, o| {
+        liekit::lie::try_each::<G, A>(i, o, &f)
+    })
+}
+
+/// [`construct`] by a constructor of many elements at once (`f(input,
+/// params)`, the first bad element's index and why: `from_params_many`,
+/// `from_matrix_many`), over the blocks of the batch.
+fn construct_many<'py, G: LieGroup>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    plural: &str,
+    name: &str,
+    tail: &[usize],
+    f: impl Fn(&[G::Scalar], &mut [G::Scalar]) -> Result<(), (usize, &'static str)> + Sync,
+) -> Out<'py>
+where
+    G::Scalar: Float,
+{
     let inp = Input::<G::Scalar>::new(x, plural, tail)?;
     let out = new_out::<G::Scalar>(py, inp.batch, &[G::PARAMS])?;
     let o = out_slice(&out);
     let data = inp.data();
+    let width = tail.iter().product();
     run(py, inp.len(), || {
-        batch::try_map_arrays::<G::Scalar, A, G::Params, true>(
-            data,
-            o,
-            #[inline(always)]
-            |m| f(m).map(|g| g.params()),
-        )
+        batch::try_map_blocks::<G::Scalar, true>(data, width, o, G::PARAMS, &f)
     })
     .map_err(|e| bad(name, inp.batch, e))?;
     Ok(freeze(out))

@@ -196,8 +196,25 @@ pub trait LieGroup: Copy + Sized {
     /// From parameters of any finite, non-degenerate scale (normalizing the
     /// rotation part); the error says what is wrong.
     fn from_params(p: &Self::Params) -> Result<Self, &'static str>;
+    /// [`from_params`](LieGroup::from_params) of many parameter sets stored
+    /// one after the other into their normalized parameters, stopping at the
+    /// first error (its index among them, and why). SO(3) runs a vectorized
+    /// kernel ([`crate::simd::so3::from_params_many`], the same bits); the
+    /// default is the loop.
+    fn from_params_many(
+        p: &[Self::Scalar],
+        out: &mut [Self::Scalar],
+    ) -> Result<(), (usize, &'static str)> {
+        try_each::<Self, Self::Params>(p, out, Self::from_params)
+    }
     /// The matrix representation.
     fn to_matrix(&self) -> Self::Matrix;
+    /// [`to_matrix`](LieGroup::to_matrix) of many elements' parameters into
+    /// their matrices, with its bits ([`crate::simd::so3::to_matrix_many`]
+    /// for SO(3)); the default is the loop.
+    fn to_matrix_many(x: &[Self::Scalar], out: &mut [Self::Scalar]) {
+        to_matrix_many_each::<Self>(x, out)
+    }
     /// From a matrix: validated (finite, det > 0, near orthogonal rotation block,
     /// exact homogeneous row) and projected onto the group.
     fn from_matrix(m: &Self::Matrix) -> Result<Self, &'static str>;
@@ -212,12 +229,7 @@ pub trait LieGroup: Copy + Sized {
         m: &[Self::Scalar],
         out: &mut [Self::Scalar],
     ) -> Result<(), (usize, &'static str)> {
-        let (d, p) = (Self::Matrix::LEN, Self::PARAMS);
-        for (k, (x, o)) in m.chunks_exact(d).zip(out.chunks_exact_mut(p)).enumerate() {
-            let g = Self::from_matrix(Self::Matrix::from_slice(x)).map_err(|e| (k, e))?;
-            o.copy_from_slice(g.params().as_ref());
-        }
-        Ok(())
+        try_each::<Self, Self::Matrix>(m, out, Self::from_matrix)
     }
     /// The Lie algebra matrix of a tangent vector (`τ^∧`).
     fn hat(tau: &Self::Tangent) -> Self::Matrix;
@@ -566,6 +578,25 @@ pub(crate) fn check_homogeneous_row<T: Real>(row: &[T]) -> Result<(), &'static s
     Ok(())
 }
 
+/// A validating constructor `f` of each `A` stored one after the other in
+/// `inp`, its parameters into `out`, stopping at the first error (its index,
+/// and why): the default of the `from_*_many` methods.
+pub fn try_each<G: LieGroup, A: Array<G::Scalar>>(
+    inp: &[G::Scalar],
+    out: &mut [G::Scalar],
+    f: impl Fn(&A) -> Result<G, &'static str>,
+) -> Result<(), (usize, &'static str)> {
+    for (k, (x, o)) in inp
+        .chunks_exact(A::LEN)
+        .zip(out.chunks_exact_mut(G::PARAMS))
+        .enumerate()
+    {
+        let g = f(A::from_slice(x)).map_err(|e| (k, e))?;
+        o.copy_from_slice(g.params().as_ref());
+    }
+    Ok(())
+}
+
 /// The loop of [`LieGroup::exp_many`]: [`LieGroup::exp`] of each tangent;
 /// whether every entry of `tau` was finite.
 pub fn exp_many_each<G: LieGroup>(tau: &[G::Scalar], out: &mut [G::Scalar]) -> bool {
@@ -601,6 +632,15 @@ pub fn compose_many_each<G: LieGroup>(a: &[G::Scalar], b: &[G::Scalar], out: &mu
         let x = G::from_params_unchecked(G::Params::from_slice(x));
         let y = G::from_params_unchecked(G::Params::from_slice(y));
         o.copy_from_slice(x.compose(&y).params().as_ref());
+    }
+}
+
+/// The loop of [`LieGroup::to_matrix_many`]: [`LieGroup::to_matrix`] of each element.
+pub fn to_matrix_many_each<G: LieGroup>(x: &[G::Scalar], out: &mut [G::Scalar]) {
+    let m = G::Matrix::LEN;
+    for (e, o) in x.chunks_exact(G::PARAMS).zip(out.chunks_exact_mut(m)) {
+        let g = G::from_params_unchecked(G::Params::from_slice(e));
+        o.copy_from_slice(g.to_matrix().as_ref());
     }
 }
 

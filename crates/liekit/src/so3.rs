@@ -397,6 +397,12 @@ impl<T: Real> LieGroup for So3<T> {
     fn from_matrix_many(m: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
         crate::simd::so3::from_matrix_many(m, out)
     }
+    fn from_params_many(p: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
+        crate::simd::so3::from_params_many(p, out)
+    }
+    fn to_matrix_many(x: &[T], out: &mut [T]) {
+        crate::simd::so3::to_matrix_many(x, out)
+    }
     fn right_jacobian_many(tau: &[T], out: &mut [T]) -> bool {
         crate::simd::so3::right_jacobian_many(tau, out)
     }

@@ -72,6 +72,12 @@ pub(crate) trait Lanes: Copy {
     /// # Safety
     /// `p` must point at `4N` writable values.
     unsafe fn store4(v: [Self; 4], p: *mut Self::S);
+    /// `N` elements of 9 values each (a row-major 3×3 matrix per element,
+    /// `v[k]` holding entry `k` of every element) stored interleaved.
+    ///
+    /// # Safety
+    /// `p` must point at `9N` writable values.
+    unsafe fn store9(v: [Self; 9], p: *mut Self::S);
 
     fn add(self, o: Self) -> Self;
     fn sub(self, o: Self) -> Self;
@@ -279,6 +285,19 @@ impl Lanes for F64x4 {
             _mm256_storeu_pd(p.add(4 * i), *x);
         }
     }
+    #[inline(always)]
+    unsafe fn store9(v: [Self; 9], p: *mut f64) {
+        // entries 0–3 and 4–7 of each element by two transposes, entry 8 alone
+        let a = transpose4([v[0].0, v[1].0, v[2].0, v[3].0]);
+        let b = transpose4([v[4].0, v[5].0, v[6].0, v[7].0]);
+        let mut last = [0.0; 4];
+        v[8].store(last.as_mut_ptr());
+        for l in 0..4 {
+            _mm256_storeu_pd(p.add(9 * l), a[l]);
+            _mm256_storeu_pd(p.add(9 * l + 4), b[l]);
+            *p.add(9 * l + 8) = last[l];
+        }
+    }
 
     lane_ops!(F64x4;
         bin add _mm256_add_pd, sub _mm256_sub_pd, mul _mm256_mul_pd, div _mm256_div_pd,
@@ -428,6 +447,25 @@ impl Lanes for F32x8 {
         for i in 0..4 {
             _mm_storeu_ps(p.add(4 * i), a[i]);
             _mm_storeu_ps(p.add(16 + 4 * i), b[i]);
+        }
+    }
+    #[inline(always)]
+    unsafe fn store9(v: [Self; 9], p: *mut f32) {
+        // each half (four elements): entries 0–3 and 4–7 by two transposes,
+        // entry 8 alone
+        let lo = |x: Self| _mm256_castps256_ps128(x.0);
+        let hi = |x: Self| _mm256_extractf128_ps(x.0, 1);
+        let mut last = [0.0f32; 8];
+        v[8].store(last.as_mut_ptr());
+        for (h, part) in [lo, hi].iter().enumerate() {
+            let a = transpose4_ps([part(v[0]), part(v[1]), part(v[2]), part(v[3])]);
+            let b = transpose4_ps([part(v[4]), part(v[5]), part(v[6]), part(v[7])]);
+            let q = p.add(36 * h);
+            for l in 0..4 {
+                _mm_storeu_ps(q.add(9 * l), a[l]);
+                _mm_storeu_ps(q.add(9 * l + 4), b[l]);
+                *q.add(9 * l + 8) = last[4 * h + l];
+            }
         }
     }
 

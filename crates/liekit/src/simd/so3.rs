@@ -156,6 +156,108 @@ unsafe fn log_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
     });
 }
 
+/// [`crate::quat::normalize`] of the quaternions `[x, y, z, w]` lane by lane
+/// where [`crate::real::norm`] takes its fast path (the sum of squares in
+/// `(2⁸ SQRT_MIN², SQRT_MAX²/2)`, so every entry is finite and no rescaling
+/// is needed), with its bits (the same plain operations in the same order),
+/// and those lanes.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn normalize_lanes<V: Lanes>(q: [V; 4]) -> ([V; 4], V) {
+    let s = sum_sq(q).0;
+    let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
+    let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
+    let fast = V::splat(small.to_f64())
+        .lt(s)
+        .and(s.lt(V::splat(big.to_f64())));
+    let inv = V::splat(1.0).div(s.sqrt());
+    (
+        [q[0].mul(inv), q[1].mul(inv), q[2].mul(inv), q[3].mul(inv)],
+        fast,
+    )
+}
+
+/// [`crate::so3::So3::from_params`] (`quat::normalize`, failing on a NaN or
+/// infinite entry or a zero norm) of `n` quaternions (`4n` values) into
+/// `out`, stopping at the first invalid one (its index, and why).
+/// Vectorized with the bits of the element-wise function
+/// ([`normalize_lanes`]); a lane off `norm`'s fast path (an invalid
+/// quaternion, or one whose norm needs rescaling) is left to that function.
+pub fn from_params_many<T: Real>(q: &[T], out: &mut [T]) -> Result<(), (usize, &'static str)> {
+    assert_eq!(q.len() / 4, out.len() / 4);
+    super::on_lanes!(T, from_params_avx2(q; out));
+    from_params_each(q, out, 0)
+}
+
+/// The element-wise loop of [`from_params_many`]; error indices offset by `base`.
+fn from_params_each<T: Real>(
+    q: &[T],
+    out: &mut [T],
+    base: usize,
+) -> Result<(), (usize, &'static str)> {
+    use crate::lie::LieGroup;
+    crate::lie::try_each::<crate::so3::So3<T>, [T; 4]>(q, out, crate::so3::So3::from_params)
+        .map_err(|(k, e)| (base + k, e))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn from_params_avx2<V: Lanes>(
+    q: &[V::S],
+    out: &mut [V::S],
+) -> Result<(), (usize, &'static str)> {
+    let n = V::N;
+    let full = q.len() / 4 / n;
+    for b in 0..full {
+        let (r, ok) = normalize_lanes(V::load4(q.as_ptr().add(4 * n * b)));
+        V::store4(r, out.as_mut_ptr().add(4 * n * b));
+        if !ok.all() {
+            let bad = !ok.bits();
+            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
+                let k = 4 * (n * b + l);
+                from_params_each(&q[k..k + 4], &mut out[k..k + 4], n * b + l)?;
+            }
+        }
+    }
+    let done = full * n;
+    from_params_each(&q[4 * done..], &mut out[4 * done..], done)
+}
+
+/// [`crate::quat::to_matrix`] of `n` quaternions (`4n` values) into `n`
+/// row-major 3×3 matrices (`9n`), lane by lane with its bits (the same plain
+/// operations in the same order; it has no special case).
+pub fn to_matrix_many<T: Real>(q: &[T], out: &mut [T]) {
+    assert_eq!(q.len() / 4, out.len() / 9);
+    super::on_lanes!(T, to_matrix_avx2(q; out));
+    crate::lie::to_matrix_many_each::<crate::so3::So3<T>>(q, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn to_matrix_avx2<V: Lanes>(q: &[V::S], out: &mut [V::S]) {
+    // (the padded lanes of the last block divide by zero; they are dropped)
+    super::blocks(V::N, q, 4, out, 9, V::S::ZERO, |pi, po| {
+        let [x, y, z, w] = V::load4(pi);
+        let (xx, yy, zz, ww) = (x.mul(x), y.mul(y), z.mul(z), w.mul(w));
+        let inv = V::splat(1.0).div(xx.add(yy).add(zz.add(ww)));
+        let (x2, y2, z2) = (x.add(x), y.add(y), z.add(z));
+        let (xy, xz, yz) = (x.mul(y2), x.mul(z2), y.mul(z2));
+        let (wx, wy, wz) = (w.mul(x2), w.mul(y2), w.mul(z2));
+        let m = [
+            ww.add(xx).sub(yy.add(zz)).mul(inv),
+            xy.sub(wz).mul(inv),
+            xz.add(wy).mul(inv),
+            xy.add(wz).mul(inv),
+            ww.add(yy).sub(xx.add(zz)).mul(inv),
+            yz.sub(wx).mul(inv),
+            xz.sub(wy).mul(inv),
+            yz.add(wx).mul(inv),
+            ww.add(zz).sub(xx.add(yy)).mul(inv),
+        ];
+        V::store9(m, po);
+    });
+}
+
 /// [`crate::so3::So3::from_matrix_checked`] of `n` row-major 3×3 matrices
 /// (`9n` values) into `n` quaternions (`4n`), stopping at the first invalid
 /// matrix (its index, and why). Vectorized like [`exp_many`], with the bits
@@ -260,7 +362,7 @@ unsafe fn from_matrix_avx2<V: Lanes>(
                 col[k] = col[k].blend(row[k], gt);
             }
         }
-        // one power step, then `quat::normalize` where `norm` takes its fast path
+        // one power step, then `quat::normalize`
         let mut next = [zero; 4];
         for (x, row) in next.iter_mut().zip(&pm) {
             *x = row[0]
@@ -269,25 +371,9 @@ unsafe fn from_matrix_avx2<V: Lanes>(
                 .add(row[2].mul(col[2]))
                 .add(row[3].mul(col[3]));
         }
-        let s = next[0]
-            .mul(next[0])
-            .add(next[1].mul(next[1]))
-            .add(next[2].mul(next[2]))
-            .add(next[3].mul(next[3]));
-        let small = V::S::SQRT_MIN_POSITIVE * V::S::SQRT_MIN_POSITIVE * V::S::from_f64(256.0);
-        let big = V::S::SQRT_MAX * V::S::SQRT_MAX * V::S::HALF;
-        ok = ok.and(c(small).lt(s)).and(s.lt(c(big)));
-        let inv = one.div(s.sqrt());
-        let o = out.as_mut_ptr().add(4 * n * b);
-        V::store4(
-            [
-                next[0].mul(inv),
-                next[1].mul(inv),
-                next[2].mul(inv),
-                next[3].mul(inv),
-            ],
-            o,
-        );
+        let (q, fast) = normalize_lanes(next);
+        V::store4(q, out.as_mut_ptr().add(4 * n * b));
+        let ok = ok.and(fast);
         if !ok.all() {
             let bad = !ok.bits();
             for l in (0..n).filter(|l| bad & (1 << l) != 0) {
@@ -623,6 +709,88 @@ mod tests {
             check(&a, &b);
             let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
             check(&f32s(&a), &f32s(&b));
+        }
+    }
+
+    /// `from_params_many` and `to_matrix_many` give the element-wise bits
+    /// and the first invalid quaternion's index and reason, for every
+    /// remainder, with quaternions off `norm`'s fast path (scaled by 1e±200,
+    /// subnormal, beyond the float maximum's square root) and invalid ones
+    /// (zero, NaN, infinite) at different positions.
+    #[test]
+    fn from_params_and_to_matrix_many_match_elementwise_bits() {
+        fn same<T: Real>(a: &[T], b: &[T], what: &str) {
+            for (k, (u, v)) in a.iter().zip(b).enumerate() {
+                let ok = u.to_f64().to_bits() == v.to_f64().to_bits() || (u.is_nan() && v.is_nan());
+                assert!(ok, "{what} {k}: {u:?} {v:?}");
+            }
+        }
+        fn check<T: Real>(q: &[T], what: &str) {
+            let each = |q: &[T]| {
+                let mut o = vec![T::ZERO; q.len()];
+                let r = crate::lie::try_each::<crate::so3::So3<T>, [T; 4]>(
+                    q,
+                    &mut o,
+                    crate::so3::So3::from_params,
+                );
+                (r, o)
+            };
+            let mut o = vec![T::ZERO; q.len()];
+            let r = from_params_many(q, &mut o);
+            let (want, wo) = each(q);
+            assert_eq!(r, want, "{what}");
+            if let Err((k, _)) = r {
+                // the elements before the bad one were written
+                same(&o[..4 * k], &wo[..4 * k], what);
+            } else {
+                same(&o, &wo, what);
+            }
+            let (mut m, mut wm) = (
+                vec![T::ZERO; q.len() / 4 * 9],
+                vec![T::ZERO; q.len() / 4 * 9],
+            );
+            to_matrix_many(q, &mut m);
+            crate::lie::to_matrix_many_each::<crate::so3::So3<T>>(q, &mut wm);
+            same(&m, &wm, what);
+        }
+        // per type: beyond SQRT_MAX, below SQRT_MIN, subnormal, near both ends
+        fn scaled<T: Real>(q: &[f64], scales: [f64; 5]) -> Vec<T> {
+            let mut v: Vec<T> = q.iter().map(|&x| T::from_f64(x)).collect();
+            if q.len() > 36 {
+                for (k, f) in scales.iter().enumerate() {
+                    let f = T::from_f64(*f);
+                    v[4 * k..4 * k + 4].iter_mut().for_each(|x| *x *= f);
+                }
+            }
+            v
+        }
+        fn with_bad<T: Real>(q: &[T], n: usize, what: &str) {
+            check(q, what);
+            for (bad, at) in [
+                (0.0, 9usize),
+                (f64::NAN, 4),
+                (f64::INFINITY, 16),
+                (0.0, n.max(1) - 1),
+            ] {
+                if at >= n {
+                    continue;
+                }
+                let mut b = q.to_vec();
+                if bad == 0.0 {
+                    b[4 * at..4 * at + 4].fill(T::ZERO);
+                } else {
+                    b[4 * at + 2] = T::from_f64(bad);
+                }
+                check(&b, &format!("{what} bad at {at}"));
+            }
+        }
+        let mut s = 41u64;
+        for n in [0usize, 1, 3, 4, 5, 7, 8, 9, 17, 203] {
+            let q: Vec<f64> = (0..4 * n).map(|_| lcg(&mut s)).collect();
+            let q64 = scaled::<f64>(&q, [1e200, 1e-200, 1e-310, 1e152, 1e-152]);
+            with_bad(&q64, n, &format!("f64 {n}"));
+            let q32 = scaled::<f32>(&q, [1e30, 1e-30, 1e-40, 1e19, 1e-19]);
+            with_bad(&q32, n, &format!("f32 {n}"));
         }
     }
 
