@@ -4,14 +4,17 @@
  * small angles), no input checks, no rescaling, no non-finite handling.
  *
  * Compiled by bench/percore.py with  cc -O3 -march=native -ffast-math -fPIC
- * -shared  (-lm). Loops that call sin / cos / atan2 are blocked (BLK
+ * -shared  (-lm); the double-word helpers of the accuracy-matched Euler
+ * floors (end of the file) turn reassociation off for themselves. Loops that
+ * call sin / cos / atan2 are blocked (BLK
  * elements): the angles of a block go to a small local array, the library
  * calls run in a loop of their own (which gcc maps to glibc's libmvec
  * vector variants, _ZGVdN4v_sin etc., under -ffast-math), and a third loop
  * combines them.
  *
- * Every kernel is written once in terms of T (double or float) and included
- * twice by this same file: names end in _f64 and _f32. Quaternions are
+ * Every plain kernel is written once in terms of T (double or float) and
+ * included twice by this same file: names end in _f64 and _f32. The
+ * accuracy-matched Euler floors (_dw_) are written out per type. Quaternions are
  * [x, y, z, w]; matrices row-major; SE3 params [qx, qy, qz, qw, tx, ty, tz],
  * SE3 tangents [rho, phi]. Every kernel writes into `out` (the caller
  * allocates it, inside the timed call).
@@ -81,8 +84,15 @@ static const double X_MINUS_SIN[14] = {
 #define DW_BLK 32
 #define MIN_DW(a, b) ((a) < (b) ? (a) : (b))
 
+/* exact error terms: no reassociation (which cancels two_sum's), no
+ * contraction or reciprocals (so the low parts are liekit's Dd4 bits); the
+ * rest of -ffast-math stays (the loop vectorizes, sqrt included) */
+#if defined(__clang__)
+#pragma float_control(precise, on, push)
+#else
 #pragma GCC push_options
-#pragma GCC optimize("no-fast-math")
+#pragma GCC optimize("no-associative-math", "no-reciprocal-math", "fp-contract=off")
+#endif
 typedef struct {
     double hi, lo;
 } dd;
@@ -126,7 +136,11 @@ __attribute__((noinline)) static void dw_args(const double *p, long m, double *y
         }
     }
 }
+#if defined(__clang__)
+#pragma float_control(pop)
+#else
 #pragma GCC pop_options
+#endif
 
 void as_euler_xyz_dw_f64(const double *restrict q, double *restrict e, long n) {
     for (long i0 = 0; i0 < n; i0 += DW_BLK) {

@@ -441,7 +441,7 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 (np.float64, c64, in64, "floor"),
                 (np.float32, c32, in32, "floor32"),
             ):
-                r[key] = None
+                r[key] = r["m" + key] = None
                 if lib is None or op not in FLOORS:
                     continue
                 call = floor_call(lib, op, inputs, n, dt)
@@ -452,7 +452,6 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 checks.append(msg)
                 if ok:
                     r[key] = run.median_time(call, n, budget)
-                r["m" + key] = None
                 if dt in MATCHED.get(op, {}):
                     call = floor_call(lib, op, inputs, n, dt, matched=True)
                     err = floor_error(op, call(), cases[op]["liekit"](), dt)
@@ -550,7 +549,9 @@ HOW_TO_READ = """\
   measures every floor's error against mpmath (*Euler floors' accuracy*:
   random rotations and 1e-1 … 1e-7 rad from gimbal lock). A floor above the
   bounds (4 eps; 3.5 for the round trip) computes a less accurate answer than
-  liekit must, so liekit / that floor is not a like-for-like ratio.
+  liekit must, so liekit / that floor is not a like-for-like ratio. float64
+  `from_euler` has none: liekit's double-word sums are within 1.5× of the
+  plain floor already.
 * `from_quat+as_matrix`'s floor is fused (normalize and build the matrix in
   one pass, one output); liekit's row makes the intermediate rotation.
 * **copy floor** (N = 1e6, the memory-bound operations of `run.TRAFFIC`):

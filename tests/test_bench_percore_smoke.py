@@ -32,7 +32,9 @@ def test_percore_quick_runs_every_operation():
     assert r.returncode == 0, r.stderr
     text = r.stdout
     print(text)
-    rows = {ln.split("|")[1].strip(): ln for ln in text.splitlines() if ln.startswith("| ")}
+    # the main tables' rows (12 cells; the matched-floor and accuracy tables have fewer)
+    main = [ln for ln in text.splitlines() if ln.startswith("| ") and ln.count("|") == 13]
+    rows = {ln.split("|")[1].strip(): ln for ln in main}
     for op in load_run().make_cases(1000, np.float64):
         assert op in rows, op
         assert rows[op].split("|")[2].strip() != "–", op  # liekit's own time is there
@@ -50,6 +52,9 @@ def test_percore_quick_runs_every_operation():
             assert rows[op].split("|")[5].strip() != "–", op
     # the Euler floors' accuracy (mpmath is a test extra): liekit's own errors
     # within the bounds, every floor measured when the floors compiled
+    if importlib.util.find_spec("mpmath") is None:
+        assert "not measured: mpmath is not installed" in text
+        return
     acc = [
         ln.split("|")[1:-1]
         for ln in text.splitlines()

@@ -11,6 +11,7 @@ import warnings
 import numpy as np
 import pytest
 
+import liekit
 from liekit import SE3, SO3
 
 
@@ -118,3 +119,41 @@ def test_float32_euler_kernels_keep_signed_zeros_and_pi(seq):
     got = SO3.from_euler(seq, ang.astype(np.float32)).params
     np.testing.assert_array_equal(got, want)
     assert (np.signbit(got) == np.signbit(want)).all(), (got, want)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_batched_from_quat_and_as_matrix_match_one_by_one(dtype):
+    """SO3 ``from_quat`` and ``as_matrix`` of a batch (vectorized kernels)
+    give each element's own bits, including quaternions whose norm needs
+    rescaling (too large or small to square, subnormal), at every position of
+    a block."""
+    rng = np.random.default_rng(19)
+    q = rng.normal(size=(203, 4))
+    big, small, sub = (1e200, 1e-200, 1e-310) if dtype == np.float64 else (1e30, 1e-30, 1e-40)
+    for k, f in enumerate([big, small, sub, big, small, sub]):
+        q[5 * k + k % 4] *= f
+    q = q.astype(dtype)
+    r = SO3.from_quat(q)
+    one = np.stack([SO3.from_quat(x).params for x in q])
+    np.testing.assert_array_equal(r.params, one)
+    m = r.as_matrix()
+    assert m.dtype == dtype
+    np.testing.assert_array_equal(m, np.stack([r[i].as_matrix() for i in range(len(r))]))
+
+
+def test_batched_from_quat_names_the_first_bad_quaternion_on_two_threads():
+    """The first invalid quaternion is reported by its index whichever
+    thread's block holds it, and a later one does not mask it."""
+    q = np.random.default_rng(23).normal(size=(200_003, 4))
+    q[150_001] = 0.0
+    q[170_000, 2] = np.nan
+    old = liekit.get_num_threads()
+    try:
+        liekit.set_num_threads(2)
+        with pytest.raises(ValueError, match=r"index \(150001,\) has zero norm"):
+            SO3.from_quat(q)
+        q[150_001] = 1.0
+        with pytest.raises(ValueError, match=r"index \(170000,\) has a NaN or infinite"):
+            SO3.from_quat(q)
+    finally:
+        liekit.set_num_threads(old)

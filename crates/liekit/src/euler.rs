@@ -757,6 +757,35 @@ mod tests {
         }
     }
 
+    /// `product_terms` (integer basis products) against the float product
+    /// of the basis unit quaternions it stands for, for every sequence.
+    #[test]
+    fn product_terms_match_quaternion_products() {
+        for seq in [
+            "xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz",
+        ] {
+            for s in [seq.to_string(), seq.to_uppercase()] {
+                let s = EulerSeq::parse(&s).unwrap();
+                let p = product_order(&s);
+                let unit = |f: usize, sine: bool| {
+                    let mut e = [0.0f64; 4];
+                    e[if sine { p[f] } else { 3 }] = 1.0;
+                    e
+                };
+                for choice in 0..8u8 {
+                    let v = [choice & 1 != 0, choice & 2 != 0, choice & 4 != 0];
+                    let e = crate::quat::mul(
+                        &crate::quat::mul(&unit(0, v[0]), &unit(1, v[1])),
+                        &unit(2, v[2]),
+                    );
+                    let k = (0..4).find(|&k| e[k] != 0.0).unwrap();
+                    let t = s.terms[k].iter().find(|t| t.0 == choice).unwrap();
+                    assert_eq!(t.1, e[k] < 0.0, "{s:?} choice {choice}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn every_component_is_the_sum_of_two_triple_products() {
         for seq in [

@@ -200,7 +200,8 @@ pub trait LieGroup: Copy + Sized {
     /// one after the other into their normalized parameters, stopping at the
     /// first error (its index among them, and why). SO(3) runs a vectorized
     /// kernel ([`crate::simd::so3::from_params_many`], the same bits); the
-    /// default is the loop.
+    /// default is the loop. After an error, `out` from the bad element on is
+    /// unspecified (a kernel may have written its block).
     fn from_params_many(
         p: &[Self::Scalar],
         out: &mut [Self::Scalar],
@@ -224,7 +225,8 @@ pub trait LieGroup: Copy + Sized {
     /// after the other into their parameters, stopping at the first error
     /// (its index among them, and why). SO(3) runs a vectorized kernel
     /// ([`crate::simd::so3::from_matrix_many`], the same bits); the default
-    /// is the loop.
+    /// is the loop. After an error, `out` from the bad element on is
+    /// unspecified.
     fn from_matrix_many(
         m: &[Self::Scalar],
         out: &mut [Self::Scalar],

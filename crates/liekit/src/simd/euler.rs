@@ -37,6 +37,11 @@ pub fn to_quat_many<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> boo
             return unsafe { to_quat_avx2(seq, angles, out) };
         }
     }
+    to_quat_each(seq, angles, out)
+}
+
+/// The element-wise loop of [`to_quat_many`].
+fn to_quat_each<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> bool {
     let mut finite = true;
     for (a, o) in angles.chunks_exact(3).zip(out.chunks_exact_mut(4)) {
         let a: &[T; 3] = a.try_into().unwrap();
@@ -47,20 +52,22 @@ pub fn to_quat_many<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> boo
 }
 
 /// [`to_quat_terms`] for the sequence's terms as a constant: one
-/// instance for each of the twelve product orders, so the kernel picks its
-/// products and signs at compile time (10% off float32 `from_euler`,
-/// `bench/NOTES.md` §25).
+/// instance for each of the twelve product orders' terms, so the kernel
+/// picks its products and signs at compile time (10% off float32
+/// `from_euler`, `bench/NOTES.md` §25). Terms that are none of them (an
+/// `EulerSeq` whose public fields were changed after parsing) go element
+/// by element, as `to_quat` reads them.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn to_quat_avx2<T: Real>(seq: &EulerSeq, angles: &[T], out: &mut [T]) -> bool {
-    use crate::euler::{product_order, product_terms, terms_code};
+    use crate::euler::{product_terms, terms_code};
     macro_rules! by_order {
         ($($p:expr),*) => {
-            match product_order(seq) {
-                $(p if p == $p => {
+            match terms_code(&seq.terms) {
+                $(c if c == const { terms_code(&product_terms($p)) } => {
                     to_quat_terms::<T, { terms_code(&product_terms($p)) }>(seq, angles, out)
                 })*
-                p => unreachable!("{p:?} is not the product order of an Euler sequence"),
+                _ => to_quat_each(seq, angles, out),
             }
         };
     }
@@ -578,6 +585,49 @@ mod tests {
     use super::*;
 
     use crate::simd::tests::lcg;
+
+    /// `to_quat_many` (one kernel instance per product order) against
+    /// `to_quat` for all 24 sequences and every remainder: within 2 float64
+    /// ulp of 1 (their `sin`/`cos` differ in the last place), within one
+    /// float32 ulp; a sequence whose terms were changed after parsing goes
+    /// element by element (`to_quat`'s bits).
+    #[test]
+    fn to_quat_many_near_elementwise_for_every_sequence() {
+        let mut s = 7u64;
+        for name in [
+            "xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz",
+        ] {
+            for seq in [name.to_string(), name.to_uppercase()] {
+                let seq = EulerSeq::parse(&seq).unwrap();
+                for n in [1usize, 3, 4, 5, 9, 17] {
+                    let a: Vec<f64> = (0..3 * n).map(|_| 6.0 * lcg(&mut s)).collect();
+                    let mut got = vec![0.0; 4 * n];
+                    let mut want = vec![0.0; 4 * n];
+                    to_quat_many(&seq, &a, &mut got);
+                    to_quat_each(&seq, &a, &mut want);
+                    for (x, y) in got.iter().zip(&want) {
+                        assert!((x - y).abs() <= 2.0 * f64::EPSILON, "{seq:?} {n}: {x} {y}");
+                    }
+                    let a32: Vec<f32> = a.iter().map(|&x| x as f32).collect();
+                    let mut got = vec![0.0f32; 4 * n];
+                    let mut want = vec![0.0f32; 4 * n];
+                    to_quat_many(&seq, &a32, &mut got);
+                    to_quat_each(&seq, &a32, &mut want);
+                    for (x, y) in got.iter().zip(&want) {
+                        assert!((x - y).abs() <= f32::EPSILON, "{seq:?} {n} f32: {x} {y}");
+                    }
+                }
+                // terms that match no product order: element by element
+                let mut odd = seq;
+                odd.terms.swap(0, 1);
+                let a: Vec<f64> = (0..15).map(|_| 6.0 * lcg(&mut s)).collect();
+                let (mut got, mut want) = (vec![0.0; 20], vec![0.0; 20]);
+                to_quat_many(&odd, &a, &mut got);
+                to_quat_each(&odd, &a, &mut want);
+                assert_eq!(got, want, "{odd:?}");
+            }
+        }
+    }
 
     /// `from_quat_many` gives `from_quat`'s bits and flags for every
     /// remainder and sequence, at exact locks, near them, and for magnitudes

@@ -1,6 +1,9 @@
-//! SO(3)'s `Exp` and `Log` over many elements, a SIMD block at a time.
+//! SO(3) over many elements, a SIMD block at a time: `Exp` and `Log`, the
+//! right Jacobian, compose, act, and the conversions (`from_params`:
+//! normalized quaternions; `to_matrix`, `from_matrix`).
 //!
-//! The same formulas as [`crate::so3::exp`] and [`crate::so3::log`], with
+//! The same formulas as [`crate::so3::exp`] and [`crate::so3::log`] (and the
+//! others'), with
 //! the same branches taken per element by blends, written once over
 //! [`Lanes`] and compiled for AVX2 + FMA (four float64 or eight float32
 //! lanes). The elementary functions are this crate's ([`super::math`]):
