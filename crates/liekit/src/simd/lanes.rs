@@ -290,13 +290,20 @@ impl Lanes for F64x4 {
         // entries 0–3 and 4–7 of each element by two transposes, entry 8 alone
         let a = transpose4([v[0].0, v[1].0, v[2].0, v[3].0]);
         let b = transpose4([v[4].0, v[5].0, v[6].0, v[7].0]);
-        let mut last = [0.0; 4];
-        v[8].store(last.as_mut_ptr());
+        // (entry 8 from its register halves: a scalar load of a vector just
+        // stored would wait on store forwarding)
+        let (lo, hi) = (
+            _mm256_castpd256_pd128(v[8].0),
+            _mm256_extractf128_pd(v[8].0, 1),
+        );
         for l in 0..4 {
             _mm256_storeu_pd(p.add(9 * l), a[l]);
             _mm256_storeu_pd(p.add(9 * l + 4), b[l]);
-            *p.add(9 * l + 8) = last[l];
         }
+        _mm_storel_pd(p.add(8), lo);
+        _mm_storeh_pd(p.add(17), lo);
+        _mm_storel_pd(p.add(26), hi);
+        _mm_storeh_pd(p.add(35), hi);
     }
 
     lane_ops!(F64x4;
@@ -455,8 +462,6 @@ impl Lanes for F32x8 {
         // entry 8 alone
         let lo = |x: Self| _mm256_castps256_ps128(x.0);
         let hi = |x: Self| _mm256_extractf128_ps(x.0, 1);
-        let mut last = [0.0f32; 8];
-        v[8].store(last.as_mut_ptr());
         for (h, part) in [lo, hi].iter().enumerate() {
             let a = transpose4_ps([part(v[0]), part(v[1]), part(v[2]), part(v[3])]);
             let b = transpose4_ps([part(v[4]), part(v[5]), part(v[6]), part(v[7])]);
@@ -464,8 +469,13 @@ impl Lanes for F32x8 {
             for l in 0..4 {
                 _mm_storeu_ps(q.add(9 * l), a[l]);
                 _mm_storeu_ps(q.add(9 * l + 4), b[l]);
-                *q.add(9 * l + 8) = last[4 * h + l];
             }
+            // entry 8 lane by lane from the register (no store forwarding)
+            let e = part(v[8]);
+            _mm_store_ss(q.add(8), e);
+            _mm_store_ss(q.add(17), _mm_shuffle_ps(e, e, 1));
+            _mm_store_ss(q.add(26), _mm_shuffle_ps(e, e, 2));
+            _mm_store_ss(q.add(35), _mm_shuffle_ps(e, e, 3));
         }
     }
 
