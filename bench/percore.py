@@ -1,7 +1,8 @@
 """Per-core benchmark: every operation of ``bench/run.py`` on one thread, beside a floor.
 
-Run:  python3 bench/percore.py   (``--quick``: N = 1e3 only, short budget;
-      ``--no-write``: leave docs/percore.md alone)
+Run:  python3 bench/percore.py   (about 18 min on a 2-core machine; ``--quick``:
+      N = 1e3 only, short budget, one round; ``--no-write``: leave
+      docs/percore.md alone)
 
 Every operation of ``bench/run.py``'s ``make_cases`` (group operations and
 geometry rows) at N = 1e3 and 1e6, liekit and every peer pinned to one thread
@@ -64,6 +65,7 @@ CFLAGS = ["-O3", "-march=native", "-ffast-math", "-fPIC", "-shared"]
 PEERS = ["scipy", "numpy-quaternion", "numpy"]  # liekit.scipy is liekit itself
 TOL = {np.float64: 1e-12, np.float32: 1e-5}
 SIZES = [1000, 1_000_000]
+ROUNDS = 3  # turns each row's callables take (timed_together)
 
 
 def _load_run():
@@ -351,6 +353,19 @@ def ratio(a: float | None, b: float | None) -> str:
     return "–" if a is None or b is None else f"{a / b:.2f}×"
 
 
+def timed_together(calls: dict, n: int, budget: float, rounds: int) -> dict:
+    """Seconds per call of each of ``calls`` (``{key: callable}``): the
+    smallest of ``rounds`` medians (``run.median_time``, ``budget / rounds``
+    each), the callables taking turns round by round, so that a slow spell of
+    the shared machine falls on every column of a row, not on one."""
+    best: dict = {}
+    for _ in range(rounds):
+        for key, fn in calls.items():
+            t = run.median_time(fn, n, budget / rounds)
+            best[key] = min(best.get(key, t), t)
+    return best
+
+
 def matched_table(rows: list[dict], n: int) -> list[str]:
     """The rows that have an accuracy-matched floor (``MATCHED``): liekit
     beside its plain and its matched floor."""
@@ -428,15 +443,9 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
         in64, in32 = run.group_inputs(n, np.float64), run.group_inputs(n, np.float32)
         for op, impls in c64.items():
             r: dict = {"op": op}
-            r["liekit"] = run.median_time(impls["liekit"], n, budget)
-            r["liekit32"] = run.median_time(c32[op]["liekit"], n, budget)
-            best = None
-            for peer in PEERS:
-                if peer in impls:
-                    tp = run.median_time(impls[peer], n, budget)
-                    if best is None or tp < best[1]:
-                        best = (peer, tp)
-            r["peer"] = best
+            # every callable of the row, timed together below
+            calls = {"liekit": impls["liekit"], "liekit32": c32[op]["liekit"]}
+            calls |= {("peer", p): impls[p] for p in PEERS if p in impls}
             for dt, cases, inputs, key in (
                 (np.float64, c64, in64, "floor"),
                 (np.float32, c32, in32, "floor32"),
@@ -451,7 +460,7 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 print(msg, flush=True)
                 checks.append(msg)
                 if ok:
-                    r[key] = run.median_time(call, n, budget)
+                    calls[key] = call
                 if dt in MATCHED.get(op, {}):
                     call = floor_call(lib, op, inputs, n, dt, matched=True)
                     err = floor_error(op, call(), cases[op]["liekit"](), dt)
@@ -459,12 +468,17 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                     print(msg, flush=True)
                     checks.append(msg)
                     if ok:
-                        r["m" + key] = run.median_time(call, n, budget)
+                        calls["m" + key] = call
+            times = timed_together(calls, n, budget, 1 if quick else ROUNDS)
+            peers = [(k[1], t) for k, t in times.items() if isinstance(k, tuple)]
+            r["peer"] = min(peers, key=lambda pt: pt[1]) if peers else None
+            r |= {k: t for k, t in times.items() if not isinstance(k, tuple)}
             rows.append(r)
         show_bw = bw is not None and n >= 100_000
         tables.append("")
         tables.append(
-            f"### N = {n:,} (ns per element, median, one thread; ratios > 1: liekit is faster "
+            f"### N = {n:,} (ns per element, best of {1 if quick else ROUNDS} medians, one "
+            "thread; ratios > 1: liekit is faster "
             "than the peer, slower than the floor)"
         )
         tables.append("")
@@ -523,10 +537,14 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
 HOW_TO_READ = """\
 ## How to read
 
-* Every time is the median ns per element of one call on N elements, all on
-  one thread: liekit with `set_num_threads(1)`, the peers with BLAS / OpenMP /
+* Every time is ns per element of one call on N elements, all on one
+  thread: liekit with `set_num_threads(1)`, the peers with BLAS / OpenMP /
   MKL / XLA pinned to one thread before NumPy was imported. It is the
-  per-core cost; `docs/benchmarks.md` has the default-thread run.
+  per-core cost; `docs/benchmarks.md` has the default-thread run. A row's
+  callables (liekit, the peers, the floors) take turns in three rounds,
+  each a median over a third of the time budget, and each keeps its best
+  round: a slow spell of the shared machine then falls on every column of
+  the row, and a ratio compares like with like.
 * **best peer** is the fastest of scipy, numpy-quaternion and the plain NumPy
   formula of `bench/run.py` (`liekit.scipy` is liekit itself and is left out);
   peer / liekit > 1 means liekit is faster.
