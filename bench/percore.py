@@ -453,22 +453,16 @@ def bench(sizes, budget: float, quick: bool) -> list[str]:
                 r[key] = r["m" + key] = None
                 if lib is None or op not in FLOORS:
                     continue
-                call = floor_call(lib, op, inputs, n, dt)
-                err = floor_error(op, call(), cases[op]["liekit"](), dt)
-                ok, msg = check_message(op, dt, f"N = {n:,}", err)
-                ok = ok and (op, dt) not in bad
-                print(msg, flush=True)
-                checks.append(msg)
-                if ok:
-                    calls[key] = call
-                if dt in MATCHED.get(op, {}):
-                    call = floor_call(lib, op, inputs, n, dt, matched=True)
+                # the plain floor, and the accuracy-matched one where there is one
+                for matched in [False] + [True] * (dt in MATCHED.get(op, {})):
+                    call = floor_call(lib, op, inputs, n, dt, matched=matched)
                     err = floor_error(op, call(), cases[op]["liekit"](), dt)
-                    ok, msg = check_message(op, dt, f"N = {n:,}, accuracy-matched floor", err)
+                    where = f"N = {n:,}" + (", accuracy-matched floor" if matched else "")
+                    ok, msg = check_message(op, dt, where, err)
                     print(msg, flush=True)
                     checks.append(msg)
-                    if ok:
-                        calls["m" + key] = call
+                    if ok and (op, dt) not in bad:
+                        calls["m" + key if matched else key] = call
             times = timed_together(calls, n, budget, 1 if quick else ROUNDS)
             peers = [(k[1], t) for k, t in times.items() if isinstance(k, tuple)]
             r["peer"] = min(peers, key=lambda pt: pt[1]) if peers else None

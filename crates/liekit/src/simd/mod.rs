@@ -83,6 +83,25 @@ pub(crate) unsafe fn redo_lanes<V: lanes::Lanes, const A: usize, const B: usize>
     }
 }
 
+/// [`redo_lanes`] for a validating kernel: `each(e)` for every lane whose
+/// mask `good` is false (`e` = `first` + the lane), stopping at the first
+/// error.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn try_redo_lanes<V: lanes::Lanes>(
+    good: V,
+    first: usize,
+    mut each: impl FnMut(usize) -> Result<(), (usize, &'static str)>,
+) -> Result<(), (usize, &'static str)> {
+    if !good.all() {
+        let bad = !good.bits();
+        for l in (0..V::N).filter(|l| bad & (1 << l) != 0) {
+            each(first + l)?;
+        }
+    }
+    Ok(())
+}
+
 /// `return kernel::<F64x4>(inputs…, out)` (or `F32x8`) when `T` is float64
 /// (or float32) and the CPU has AVX2 and FMA; nothing otherwise (the caller
 /// goes on to its element-wise loop). Every slice is `&[T]` / `&mut [T]`.

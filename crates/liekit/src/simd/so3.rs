@@ -214,13 +214,9 @@ unsafe fn from_params_avx2<V: Lanes>(
     for b in 0..full {
         let (r, ok) = normalize_lanes(V::load4(q.as_ptr().add(4 * n * b)));
         V::store4(r, out.as_mut_ptr().add(4 * n * b));
-        if !ok.all() {
-            let bad = !ok.bits();
-            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
-                let k = 4 * (n * b + l);
-                from_params_each(&q[k..k + 4], &mut out[k..k + 4], n * b + l)?;
-            }
-        }
+        super::try_redo_lanes(ok, n * b, |e| {
+            from_params_each(&q[4 * e..4 * e + 4], &mut out[4 * e..4 * e + 4], e)
+        })?;
     }
     let done = full * n;
     from_params_each(&q[4 * done..], &mut out[4 * done..], done)
@@ -281,17 +277,9 @@ fn from_matrix_each<T: Real>(
     out: &mut [T],
     base: usize,
 ) -> Result<(), (usize, &'static str)> {
-    for (k, (x, o)) in m.chunks_exact(9).zip(out.chunks_exact_mut(4)).enumerate() {
-        let r = crate::so3::So3::from_matrix_checked(&[
-            [x[0], x[1], x[2]],
-            [x[3], x[4], x[5]],
-            [x[6], x[7], x[8]],
-        ]);
-        o.copy_from_slice(&crate::lie::LieGroup::params(
-            &r.map_err(|e| (base + k, e))?,
-        ));
-    }
-    Ok(())
+    use crate::lie::LieGroup;
+    crate::lie::try_each::<crate::so3::So3<T>, [T; 9]>(m, out, crate::so3::So3::from_matrix)
+        .map_err(|(k, e)| (base + k, e))
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -377,13 +365,9 @@ unsafe fn from_matrix_avx2<V: Lanes>(
         let (q, fast) = normalize_lanes(next);
         V::store4(q, out.as_mut_ptr().add(4 * n * b));
         let ok = ok.and(fast);
-        if !ok.all() {
-            let bad = !ok.bits();
-            for l in (0..n).filter(|l| bad & (1 << l) != 0) {
-                let (i, k) = (9 * (n * b + l), 4 * (n * b + l));
-                from_matrix_each(&m[i..i + 9], &mut out[k..k + 4], n * b + l)?;
-            }
-        }
+        super::try_redo_lanes(ok, n * b, |e| {
+            from_matrix_each(&m[9 * e..9 * e + 9], &mut out[4 * e..4 * e + 4], e)
+        })?;
     }
     let done = full * n;
     from_matrix_each(&m[9 * done..], &mut out[4 * done..], done)
